@@ -1,0 +1,25 @@
+//! Dense linear-algebra kernels that faer does not provide, on faer's `Mat<f64>` / `Mat<c64>`.
+//!
+//! * [`schur`] — real and complex Schur forms (Francis QR on faer's Hessenberg form) and
+//!   their reordering (adjacent block swaps, LAPACK `trexc`/`trsen` style).
+//! * [`qz`] — generalized (QZ) Schur form of a pencil `(A, B)` with reordering (`tgexc`/`tgsen`
+//!   style), on faer's `gevd` QZ.
+//! * [`expm`] — matrix exponential (Padé scaling and squaring, Higham 2005) and the block
+//!   exponential used for zero-order-hold discretization.
+//! * [`balance`] — permutation and diagonal scaling (LAPACK `gebal`).
+//! * [`cond`] — cheap 1-norm condition estimates (Hager / Higham).
+//!
+//! Architecture invariant: `linalg` knows nothing of systems. Tolerances live in [`tol`].
+
+pub mod balance;
+pub mod cond;
+pub mod error;
+pub mod expm;
+pub mod qz;
+pub mod schur;
+pub mod tol;
+
+pub use error::LinalgError;
+
+/// Complex scalar type used throughout (faer's `c64`).
+pub use faer::c64;

@@ -1,0 +1,32 @@
+//! Linear time-invariant models and what a control engineer does with them.
+//!
+//! * [`model`] — [`Ss`]: `(A, B, C, D)` in continuous or discrete time with named signals.
+//! * [`tf`], [`poly`], [`convert`], [`minreal`] — transfer functions, polynomials, ss ↔ tf,
+//!   minimal realization.
+//! * [`interconnect`] — series, parallel, feedback, append, concatenation, inverse, dual,
+//!   LFTs, the Redheffer star product and `connect` by signal names.
+//! * [`analysis`] — poles, transmission zeros, DC gain, stability, controllability and
+//!   observability.
+//! * [`freq`] — frequency response on a grid through one Hessenberg reduction.
+//! * [`time`] — step, impulse and `lsim` by exact zero-order-hold discretization; `c2d`/`d2c`.
+//!
+//! Architecture invariant: `statespace` never prints and never touches the file system.
+//! Tolerances live in [`tol`]; errors are [`SsError`].
+
+pub mod analysis;
+pub mod convert;
+pub mod error;
+pub mod freq;
+pub mod interconnect;
+pub mod minreal;
+pub mod model;
+pub mod poly;
+pub mod tf;
+pub mod time;
+pub mod tol;
+
+#[cfg(feature = "nalgebra")]
+pub mod interop;
+
+pub use error::SsError;
+pub use model::{Ss, Time};
