@@ -48,11 +48,46 @@ pub enum LinalgError {
         /// Index of the first row of the upper block.
         index: usize,
     },
+    /// A block index passed to a (generalized) Schur block swap does not name the first row
+    /// of a diagonal block that has another block below it.
+    #[error("index {index} is not the first row of a diagonal block followed by another block (order {n})")]
+    InvalidBlockIndex {
+        /// The index passed.
+        index: usize,
+        /// Order of the Schur form.
+        n: usize,
+    },
     /// A matrix is singular to working precision.
     #[error("{what} is singular to working precision")]
     Singular {
         /// Which matrix.
         what: &'static str,
+    },
+    /// A scalar argument is outside its admissible range (e.g. a sampling time `ts ≤ 0`).
+    #[error("{what}: {detail}")]
+    InvalidArgument {
+        /// Which argument.
+        what: &'static str,
+        /// What is wrong with it, with its value.
+        detail: String,
+    },
+    /// The result overflows the range of `f64` (e.g. `exp(A)` of a matrix with a large
+    /// positive eigenvalue).
+    #[error("the result of {what} overflows f64")]
+    Overflow {
+        /// Which computation.
+        what: &'static str,
+    },
+    /// A real logarithm (or square root) does not exist or is not unique: the matrix has an
+    /// eigenvalue on the closed negative real axis (zero included).
+    #[error("{what}: the matrix has the eigenvalue {re} + {im}i on the closed negative real axis, so it has no real principal logarithm")]
+    NegativeRealEigenvalue {
+        /// Which computation.
+        what: &'static str,
+        /// Real part of the offending eigenvalue.
+        re: f64,
+        /// Imaginary part of the offending eigenvalue.
+        im: f64,
     },
 }
 

@@ -3,3 +3,34 @@
 //! of Hamiltonian matrices and symplectic/extended pencils.
 //!
 //! Architecture invariant: `riccati` knows matrices, not systems (no `Ss` here).
+
+mod care;
+mod care_qz;
+mod care_schur;
+mod check;
+mod dare;
+pub mod error;
+mod gram;
+mod lqr;
+mod lyap_bartels_stewart;
+mod lyap_hammarling;
+mod newton;
+mod small;
+mod stein;
+mod sylvester_bartels_stewart;
+pub mod tol;
+
+pub use care::{
+    CareMethod, CareOptions, CareProblem, CareSolution, HamiltonianSolution, care, care_hamiltonian,
+};
+pub use dare::{DareOptions, DareProblem, DareSolution, dare};
+pub use error::RiccatiError;
+pub use gram::{
+    dgram_c, dgram_c_cholesky, dgram_o, dgram_o_cholesky, gram_c, gram_c_cholesky, gram_o,
+    gram_o_cholesky,
+};
+pub use lqr::{dlqr, lqr};
+pub use lyap_bartels_stewart::{LyapunovSolution, lyap};
+pub use lyap_hammarling::{LyapunovFactor, dlyap_cholesky, lyap_cholesky};
+pub use stein::dlyap;
+pub use sylvester_bartels_stewart::{SylvesterSolution, sylvester};

@@ -63,6 +63,26 @@ pub enum SsError {
     /// An argument outside its allowed range (a negative time step, an empty grid, …).
     #[error("{0}")]
     InvalidArgument(String),
+    /// The system has a pole at the evaluation point (DC gain at `s = 0` / `z = 1`, or a
+    /// frequency-response grid point), so its value there is infinite.
+    #[error("the system has a pole at {point}: its response there is infinite")]
+    PoleAt {
+        /// The point in words, e.g. "s = 0" or "ω = 2 rad/s (s = 2j)".
+        point: String,
+    },
+    /// A discrete system has no continuous-time equivalent for the requested method (`d2c`),
+    /// e.g. an eigenvalue of `A_d` on the closed negative real axis (zoh) or at `z = −1` (tustin).
+    #[error("no continuous-time equivalent: {reason}")]
+    NoContinuousEquivalent {
+        /// Why, in words.
+        reason: String,
+    },
+    /// A dense decomposition from faer (SVD, eigenvalues) reached its iteration limit.
+    #[error("{what} did not converge")]
+    NoConvergence {
+        /// Which decomposition, e.g. "SVD of the staircase block (4×2)".
+        what: String,
+    },
     /// A linear-algebra kernel failed.
     #[error(transparent)]
     Linalg(#[from] LinalgError),

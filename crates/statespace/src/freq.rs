@@ -1,1 +1,448 @@
-//! (in progress)
+//! Frequency response on a grid through one Hessenberg reduction:
+//!
+//! $$ G(s) = C (sI - A)^{-1} B + D = \tilde C (sI - H)^{-1} \tilde B + D,\qquad
+//!    A = Q H Q^\top,\ \tilde B = Q^\top B,\ \tilde C = C Q, $$
+//!
+//! at `s = jω` (continuous) or `s = e^{jωT}` (discrete, sample time `T`).
+//!
+//! Method: Laub, "Efficient multivariable frequency response computations", *IEEE Trans.
+//! Automat. Control* 26(2):407–408, 1981. `A` is reduced once to upper Hessenberg form `H` by
+//! orthogonal (Householder) similarity (faer's `hessenberg_in_place`, Golub & Van Loan §7.4.3);
+//! then each point costs one LU factorization of the shifted Hessenberg matrix `sI − H` with
+//! partial pivoting between adjacent rows (`O(n²)`), applied to the `m` right-hand sides, and
+//! a back substitution (`O(n²m)`), instead of `O(n³)` for a dense solve.
+//!
+//! # Numerical aspects
+//! The reduction is backward stable, and Hessenberg LU with partial pivoting has growth at
+//! most `n` (Wilkinson). A pivot below `tol::SINGULAR · n · (‖H‖_F + |s|√n)` means `s` is a
+//! pole to working precision and is reported as [`SsError::PoleAt`].
+
+use crate::analysis::{poles, zeros};
+use crate::error::{Result, SsError};
+use crate::model::{Ss, Time};
+use crate::tol;
+use faer::{Mat, c64};
+use linalg::LinalgError;
+
+/// Frequency response samples `G(jω_k)` (or `G(e^{jω_k T})`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreqResponse {
+    /// Frequencies in rad/s.
+    pub omega: Vec<f64>,
+    /// `values[k]` is the p×m complex matrix at `omega[k]`.
+    pub values: Vec<Mat<c64>>,
+    /// Smallest relative pivot `|u_kk| / (‖H‖_F + |s|√n)` met over the grid (1 without states):
+    /// how close the grid came to a pole.
+    pub min_relative_pivot: f64,
+}
+
+/// A realization `(H, Q^T B, C Q, D)` with `H` upper Hessenberg, ready for fast evaluation of
+/// `G(s)` at many points. Built once per system by [`HessenbergRealization::new`].
+#[derive(Debug, Clone)]
+pub struct HessenbergRealization {
+    /// Upper Hessenberg `H = Qᵀ A Q` (entries below the subdiagonal are exactly zero).
+    pub h: Mat<f64>,
+    /// `Qᵀ B`.
+    pub b: Mat<f64>,
+    /// `C Q`.
+    pub c: Mat<f64>,
+    /// `D`.
+    pub d: Mat<f64>,
+    /// `‖H‖_F`, used by the singularity test.
+    pub h_norm: f64,
+}
+
+/// One evaluation: the value and the smallest relative pivot of the Hessenberg LU.
+struct Eval {
+    value: Mat<c64>,
+    rel_pivot: f64,
+}
+
+impl HessenbergRealization {
+    /// Reduces `A` to Hessenberg form and transforms `B` and `C` (Laub 1981).
+    ///
+    /// # Errors
+    /// None in practice: the Householder reduction cannot fail; kept `Result` for symmetry.
+    pub fn new(sys: &Ss) -> Result<HessenbergRealization> {
+        let n = sys.nstates();
+        let (h, q) = hessenberg(sys.a());
+        let b = match &q {
+            Some(q) => q.transpose() * sys.b(),
+            None => sys.b().to_owned(),
+        };
+        let c = match &q {
+            Some(q) => sys.c() * q,
+            None => sys.c().to_owned(),
+        };
+        let h_norm = if n == 0 { 0.0 } else { h.norm_l2() };
+        Ok(HessenbergRealization { h, b, c, d: sys.d().to_owned(), h_norm })
+    }
+
+    /// `G(s) = C̃ (sI − H)⁻¹ B̃ + D` at a complex point `s`, or `None` when `s` is a pole to
+    /// working precision.
+    fn eval(&self, s: c64) -> Option<Eval> {
+        let n = self.h.nrows();
+        let (p, m) = (self.d.nrows(), self.d.ncols());
+        let mut value = Mat::<c64>::from_fn(p, m, |i, j| c64::new(self.d[(i, j)], 0.0));
+        if n == 0 {
+            return Some(Eval { value, rel_pivot: 1.0 });
+        }
+        let scale = self.h_norm + s.norm() * (n as f64).sqrt();
+        let tiny = tol::SINGULAR * n as f64 * scale.max(1.0);
+        let zero = c64::new(0.0, 0.0);
+        // M = sI − H (upper Hessenberg) and X = B̃.
+        let mut mm = Mat::<c64>::from_fn(n, n, |i, j| {
+            if i > j + 1 {
+                zero
+            } else {
+                let hij = c64::new(-self.h[(i, j)], 0.0);
+                if i == j { hij + s } else { hij }
+            }
+        });
+        let mut x = Mat::<c64>::from_fn(n, m, |i, j| c64::new(self.b[(i, j)], 0.0));
+        // Hessenberg LU with partial pivoting between rows k and k+1.
+        for k in 0..n.saturating_sub(1) {
+            if mm[(k + 1, k)].norm() > mm[(k, k)].norm() {
+                for j in k..n {
+                    let t = mm[(k, j)];
+                    mm[(k, j)] = mm[(k + 1, j)];
+                    mm[(k + 1, j)] = t;
+                }
+                for j in 0..m {
+                    let t = x[(k, j)];
+                    x[(k, j)] = x[(k + 1, j)];
+                    x[(k + 1, j)] = t;
+                }
+            }
+            let piv = mm[(k, k)];
+            if piv.norm() <= tiny {
+                return None;
+            }
+            let l = mm[(k + 1, k)] / piv;
+            mm[(k + 1, k)] = zero;
+            for j in k + 1..n {
+                let t = mm[(k, j)];
+                mm[(k + 1, j)] -= l * t;
+            }
+            for j in 0..m {
+                let t = x[(k, j)];
+                x[(k + 1, j)] -= l * t;
+            }
+        }
+        let mut min_piv = f64::INFINITY;
+        for k in 0..n {
+            min_piv = min_piv.min(mm[(k, k)].norm());
+        }
+        if min_piv <= tiny {
+            return None;
+        }
+        // Back substitution U X = X.
+        for j in 0..m {
+            for i in (0..n).rev() {
+                let mut acc = x[(i, j)];
+                for k in i + 1..n {
+                    acc -= mm[(i, k)] * x[(k, j)];
+                }
+                x[(i, j)] = acc / mm[(i, i)];
+            }
+        }
+        // value += C̃ X.
+        for j in 0..m {
+            for i in 0..p {
+                let mut acc = zero;
+                for k in 0..n {
+                    acc += x[(k, j)] * self.c[(i, k)];
+                }
+                value[(i, j)] += acc;
+            }
+        }
+        Some(Eval { value, rel_pivot: min_piv / scale.max(f64::MIN_POSITIVE) })
+    }
+
+    /// `G(s)` at a complex point.
+    ///
+    /// # Errors
+    /// [`SsError::PoleAt`] when `s` is a pole to working precision.
+    pub fn evaluate(&self, s: c64) -> Result<Mat<c64>> {
+        self.eval(s).map(|e| e.value).ok_or_else(|| SsError::PoleAt { point: format!("s = {s}") })
+    }
+}
+
+/// Householder reduction `A = Q H Qᵀ` via faer; `Q` is `None` when it is the identity (n ≤ 2).
+fn hessenberg(a: faer::MatRef<'_, f64>) -> (Mat<f64>, Option<Mat<f64>>) {
+    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+    use faer::linalg::{evd::hessenberg as hb, householder, qr::no_pivoting::factor::recommended_block_size};
+    let n = a.nrows();
+    if n <= 2 {
+        return (a.to_owned(), None);
+    }
+    let par = faer::get_global_parallelism();
+    let bs = recommended_block_size::<f64>(n - 1, n - 1);
+    let req = StackReq::any_of(&[
+        hb::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default()),
+        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n),
+    ]);
+    let mut buf = MemBuffer::new(req);
+    let mut h = a.to_owned();
+    let mut hh = Mat::<f64>::zeros(bs, n - 1);
+    hb::hessenberg_in_place(h.as_mut(), hh.as_mut(), par, MemStack::new(&mut buf), Default::default());
+    let mut q = Mat::<f64>::identity(n, n);
+    householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+        h.submatrix(1, 0, n - 1, n - 1),
+        hh.as_ref(),
+        faer::Conj::No,
+        q.submatrix_mut(1, 1, n - 1, n - 1),
+        par,
+        MemStack::new(&mut buf),
+    );
+    for j in 0..n {
+        for i in j + 2..n {
+            h[(i, j)] = 0.0;
+        }
+    }
+    (h, Some(q))
+}
+
+/// The evaluation point of frequency `w` (rad/s) in the model's time domain.
+fn point(time: Time, w: f64) -> c64 {
+    match time {
+        Time::Continuous => c64::new(0.0, w),
+        Time::Discrete { ts } => c64::new((w * ts).cos(), (w * ts).sin()),
+    }
+}
+
+fn point_name(time: Time, w: f64) -> String {
+    match time {
+        Time::Continuous => format!("ω = {w} rad/s (s = {w}j)"),
+        Time::Discrete { ts } => format!("ω = {w} rad/s (z = exp(j·{w}·{ts}))"),
+    }
+}
+
+/// Frequency response `G(jω)` (continuous) or `G(e^{jωT})` (discrete) on a grid.
+///
+/// # Arguments
+/// * `sys` — the model (n states, m inputs, p outputs).
+/// * `omega` — frequencies in rad/s (any order, finite; negative values are allowed).
+///
+/// # Errors
+/// * [`SsError::InvalidArgument`] for a non-finite frequency.
+/// * [`SsError::PoleAt`] naming the frequency when a grid point is a pole.
+///
+/// # Method
+/// Laub (1981): one Hessenberg reduction, then `O(n²m)` per point; see the module docs.
+///
+/// # Example
+/// ```
+/// use faer::mat;
+/// use statespace::{Ss, freq::freqresp};
+/// // G(s) = 1/(s + 1) at ω = 1: 1/(1 + j) = 0.5 − 0.5j.
+/// let g = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
+/// let r = freqresp(&g, &[1.0]).unwrap();
+/// assert!((r.values[0][(0, 0)].re - 0.5).abs() < 1e-15 && (r.values[0][(0, 0)].im + 0.5).abs() < 1e-15);
+/// ```
+pub fn freqresp(sys: &Ss, omega: &[f64]) -> Result<FreqResponse> {
+    if let Some((k, w)) = omega.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+        return Err(SsError::InvalidArgument(format!("frequency {k} of the grid is not finite: {w}")));
+    }
+    let hr = HessenbergRealization::new(sys)?;
+    let mut values = Vec::with_capacity(omega.len());
+    let mut min_rel = 1.0_f64;
+    for &w in omega {
+        let e = hr.eval(point(sys.time(), w)).ok_or_else(|| SsError::PoleAt { point: point_name(sys.time(), w) })?;
+        min_rel = min_rel.min(e.rel_pivot);
+        values.push(e.value);
+    }
+    Ok(FreqResponse { omega: omega.to_vec(), values, min_relative_pivot: min_rel })
+}
+
+/// `G(s)` at one complex point `s` (the Laplace or `z` variable, as the model's time domain).
+///
+/// # Errors
+/// [`SsError::InvalidArgument`] for a non-finite `s`; [`SsError::PoleAt`] when `s` is a pole.
+pub fn evalfr(sys: &Ss, s: c64) -> Result<Mat<c64>> {
+    if !(s.re.is_finite() && s.im.is_finite()) {
+        return Err(SsError::InvalidArgument(format!("evaluation point {s} is not finite")));
+    }
+    HessenbergRealization::new(sys)?.evaluate(s)
+}
+
+/// Singular values of `G(jω)` at each grid point, largest first (`sigma[k][i] = σ_i(G(jω_k))`,
+/// `min(p, m)` values per point).
+///
+/// # Errors
+/// As [`freqresp`], plus [`SsError::Linalg`] if an SVD fails.
+pub fn sigma(sys: &Ss, omega: &[f64]) -> Result<Vec<Vec<f64>>> {
+    let r = freqresp(sys, omega)?;
+    let (p, m) = (sys.noutputs(), sys.ninputs());
+    r.values
+        .iter()
+        .map(|g| {
+            if p == 0 || m == 0 {
+                return Ok(Vec::new());
+            }
+            let mut s = g
+                .singular_values()
+                .map_err(|_| SsError::from(LinalgError::NoConvergence { what: "SVD (sigma)", iterations: 0 }))?;
+            s.sort_by(|a, b| b.total_cmp(a));
+            Ok(s)
+        })
+        .collect()
+}
+
+/// `n` points logarithmically spaced from `10^a` to `10^b` inclusive (`n = 1` gives `10^a`).
+pub fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![10f64.powf(a)],
+        _ => (0..n).map(|k| 10f64.powf(a + (b - a) * k as f64 / (n - 1) as f64)).collect(),
+    }
+}
+
+/// An automatic frequency grid: from a decade below the smallest to a decade above the
+/// largest nonzero pole/zero magnitude (capped at the Nyquist frequency `π/T` for discrete
+/// models), `points_per_decade` log-spaced points, plus each pole's natural frequency `|λ|`
+/// and damped frequency `|Im λ|` so that resonance peaks are sampled. Sorted, without
+/// duplicates. Without nonzero poles or zeros the grid spans `[0.1, 10]` rad/s.
+///
+/// For a discrete model the poles and zeros are mapped to continuous frequencies by
+/// `|ln z| / T`.
+///
+/// # Errors
+/// [`SsError::InvalidArgument`] when `points_per_decade` is 0; errors of
+/// [`poles`](crate::analysis::poles()) and [`zeros`](crate::analysis::zeros()).
+pub fn frequency_grid(sys: &Ss, points_per_decade: usize) -> Result<Vec<f64>> {
+    if points_per_decade == 0 {
+        return Err(SsError::InvalidArgument("frequency grid needs at least one point per decade".into()));
+    }
+    let to_cont = |z: c64| -> c64 {
+        match sys.time() {
+            Time::Continuous => z,
+            Time::Discrete { ts } => c64::new(z.norm().ln(), z.im.atan2(z.re)) / ts,
+        }
+    };
+    let p: Vec<c64> = poles(sys)?.into_iter().map(to_cont).collect();
+    let z: Vec<c64> = zeros(sys)?.into_iter().map(to_cont).collect();
+    let mags: Vec<f64> = p.iter().chain(z.iter()).map(|x| x.norm()).filter(|x| x.is_finite() && *x > 0.0).collect();
+    let (mut lo, mut hi) = mags.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), &x| (l.min(x), h.max(x)));
+    if mags.is_empty() {
+        (lo, hi) = (1.0, 1.0);
+    }
+    let (mut a, mut b) = ((lo.log10() - 1.0).floor(), (hi.log10() + 1.0).ceil());
+    let nyquist = match sys.time() {
+        Time::Discrete { ts } => Some(std::f64::consts::PI / ts),
+        Time::Continuous => None,
+    };
+    if let Some(ny) = nyquist {
+        b = b.min(ny.log10());
+        a = a.min(b - 1.0);
+    }
+    let n = ((b - a) * points_per_decade as f64).ceil() as usize + 1;
+    let mut grid = logspace(a, b, n);
+    if let Some(ny) = nyquist {
+        grid.push(ny);
+    }
+    for x in &p {
+        for w in [x.norm(), x.im.abs()] {
+            let inside = nyquist.is_none_or(|ny| w <= ny);
+            if w > 0.0 && w.is_finite() && inside {
+                grid.push(w);
+            }
+        }
+    }
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+    Ok(grid)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::mat;
+    use faer::prelude::Solve;
+    use proptest::prelude::*;
+    use testkit::strategies::{random_mat, rng};
+
+    /// Dense reference: C (sI − A)⁻¹ B + D with a complex LU.
+    fn dense(sys: &Ss, s: c64) -> Mat<c64> {
+        let n = sys.nstates();
+        let cx = |m: faer::MatRef<'_, f64>| Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+        let mut si_a = -cx(sys.a());
+        for i in 0..n {
+            si_a[(i, i)] += s;
+        }
+        let x = si_a.partial_piv_lu().solve(cx(sys.b()));
+        cx(sys.c()) * x + cx(sys.d())
+    }
+
+    fn max_diff(a: &Mat<c64>, b: &Mat<c64>) -> f64 {
+        let mut d = 0.0_f64;
+        for j in 0..a.ncols() {
+            for i in 0..a.nrows() {
+                d = d.max((a[(i, j)] - b[(i, j)]).norm());
+            }
+        }
+        d
+    }
+
+    #[test]
+    fn second_order_magnitude() {
+        // G(s) = wn²/(s² + 2ζ wn s + wn²) at ω = wn: |G| = 1/(2ζ), phase −90°.
+        let (z, wn) = (0.1, 3.0);
+        let g = Ss::new(mat![[0.0, 1.0], [-wn * wn, -2.0 * z * wn]], mat![[0.0], [1.0]], mat![[wn * wn, 0.0]], mat![[0.0]]).unwrap();
+        let r = freqresp(&g, &[wn]).unwrap();
+        let v = r.values[0][(0, 0)];
+        assert!((v.norm() - 1.0 / (2.0 * z)).abs() < 1e-12 && v.re.abs() < 1e-12 && v.im < 0.0);
+    }
+
+    #[test]
+    fn discrete_point_and_pole_error() {
+        // Integrator z/(z−1)... here 1/(z − 0.5) at ω = 0: 1/(1 − 0.5) = 2.
+        let g = Ss::new_discrete(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
+        let r = freqresp(&g, &[0.0, std::f64::consts::PI / 0.1]).unwrap();
+        assert!((r.values[0][(0, 0)].re - 2.0).abs() < 1e-14);
+        assert!((r.values[1][(0, 0)].re + 1.0 / 1.5).abs() < 1e-14);
+        // Undamped oscillator: pole at ω = 2.
+        let g = Ss::new(mat![[0.0, 1.0, 0.0], [-4.0, 0.0, 0.0], [1.0, 0.0, -1.0]], mat![[0.0], [1.0], [0.0]], mat![[0.0, 0.0, 1.0]], mat![[0.0]]).unwrap();
+        match freqresp(&g, &[1.0, 2.0]) {
+            Err(SsError::PoleAt { point }) => assert!(point.contains("ω = 2"), "{point}"),
+            other => panic!("expected PoleAt, got {other:?}"),
+        }
+        assert!(matches!(freqresp(&g, &[f64::NAN]), Err(SsError::InvalidArgument(_))));
+        assert!(evalfr(&g, c64::new(0.0, 2.0)).is_err());
+    }
+
+    #[test]
+    fn sigma_and_grids() {
+        let g = Ss::new(mat![[-1.0, 0.0], [0.0, -10.0]], mat![[1.0, 0.0], [0.0, 10.0]], mat![[1.0, 0.0], [0.0, 1.0]], mat![[0.0, 0.0], [0.0, 0.0]]).unwrap();
+        let s = sigma(&g, &[0.0]).unwrap();
+        assert!((s[0][0] - 1.0).abs() < 1e-14 && (s[0][1] - 1.0).abs() < 1e-14);
+        let s = sigma(&g, &[10.0]).unwrap();
+        assert!((s[0][0] - 1.0 / 2f64.sqrt()).abs() < 1e-14 && (s[0][1] - 1.0 / 101f64.sqrt()).abs() < 1e-14);
+        let l = logspace(-1.0, 2.0, 4);
+        assert!(l.iter().zip([0.1, 1.0, 10.0, 100.0]).all(|(a, b)| (a - b).abs() < 1e-12 * b));
+        let grid = frequency_grid(&g, 10).unwrap();
+        assert!(grid[0] <= 0.1 && *grid.last().unwrap() >= 100.0 && grid.windows(2).all(|w| w[0] < w[1]));
+        assert!(grid.contains(&1.0) && grid.contains(&10.0));
+        let gd = Ss::new_discrete(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
+        let grid = frequency_grid(&gd, 10).unwrap();
+        assert!((grid.last().unwrap() - std::f64::consts::PI / 0.1).abs() < 1e-12);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// The Hessenberg path agrees with the dense solve.
+        #[test]
+        fn hessenberg_equals_dense(seed in any::<u64>(), n in 0usize..12, m in 1usize..4, p in 1usize..4, disc in any::<bool>()) {
+            let mut r = rng(seed);
+            let (a, b, c, d) = (random_mat(&mut r, n, n), random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m));
+            let g = if disc { Ss::new_discrete(a, b, c, d, 0.05).unwrap() } else { Ss::new(a, b, c, d).unwrap() };
+            let w = [0.013, 0.7, 1.9, 25.0, 300.0];
+            let fr = freqresp(&g, &w).unwrap();
+            for (k, &wk) in w.iter().enumerate() {
+                let want = dense(&g, point(g.time(), wk));
+                let scale = 1.0 + want.norm_l2();
+                prop_assert!(max_diff(&fr.values[k], &want) <= 1e-9 * scale, "ω = {wk}");
+            }
+        }
+    }
+}

@@ -8,3 +8,87 @@ pub const EPS: f64 = f64::EPSILON;
 /// Two sample times are "the same" when they agree to this relative tolerance
 /// (sample times typed as decimals, e.g. 0.1 vs 1/10, must match).
 pub const SAMPLE_TIME_MATCH: f64 = 1e-9;
+
+// ---- analysis, frequency and time responses (analysis/, freq.rs, time/) ----
+
+/// Stability margin, relative to `max(1, ‖A‖_F)`: a continuous pole counts as stable only when
+/// `Re λ < −STABILITY · max(1, ‖A‖_F)`, a discrete one when `|λ| < 1 − STABILITY · max(1, ‖A‖_F)`.
+/// `100·ε` is a few times the backward error of the QR algorithm, so a pole that rounding
+/// alone could push onto the boundary is reported as not stable (marginal).
+pub const STABILITY: f64 = 100.0 * EPS;
+
+/// Rank decisions of the transmission-zero reduction (Emami-Naeini & Van Dooren): a singular
+/// value counts as zero when `σ ≤ ZEROS_RANK · max(n+p, n+m) · ‖[A B; C D]‖_F`. This is the
+/// `(n+p)(n+m)·ε·‖S‖` style tolerance of SLICOT `AB08ND` (TOL ≤ 0), one factor of the size
+/// lighter because the SVD's backward error is already `O(ε‖S‖)`.
+pub const ZEROS_RANK: f64 = 10.0 * EPS;
+
+/// A generalized eigenvalue `α/β` of the reduced zero pencil is infinite (dropped) when
+/// `|β| ≤ INFINITE_EIGENVALUE · n · max(1, ‖B_z‖_F)`; `B_z` is a block of an orthogonal matrix, so
+/// `|β|` of a finite zero of a well-scaled system is `O(1)`.
+pub const INFINITE_EIGENVALUE: f64 = 100.0 * EPS;
+
+/// PBH rank test: `[A − λI, B]` (or `[A − λI; C]`) is rank deficient at the computed eigenvalue `λ`
+/// when its smallest singular value is `≤ PBH_RANK · n · max(1, ‖[A B]‖_F)`. The factor `1000·ε`
+/// covers the eigenvalue error `ε·‖A‖·κ(λ)` of moderately ill-conditioned simple eigenvalues;
+/// defective uncontrollable eigenvalues (error `ε^{1/k}`) need a looser user tolerance.
+pub const PBH_RANK: f64 = 1000.0 * EPS;
+
+/// A matrix is singular for DC gain / frequency response when its smallest singular value (DC gain)
+/// or a pivot of its Hessenberg LU (frequency response) is `≤ SINGULAR · n · max(1, ‖A‖_F)`:
+/// the point is then a pole to working precision.
+pub const SINGULAR: f64 = 10.0 * EPS;
+
+/// `lsim` reuses the discretization of a previous step `h₀` for a step `h` when
+/// `|h − h₀| ≤ STEP_MATCH · h₀`. Grids built by `linspace` have steps that differ by a few ulps of
+/// `t`, i.e. `~(t/h)·ε` relatively; reusing changes the answer by `|h−h₀|·‖A‖`, far below 1e-12.
+pub const STEP_MATCH: f64 = 1e-12;
+
+/// Automatic final time of `step`/`impulse`: the response is simulated until the slowest
+/// stable mode has decayed to `exp(−SETTLE_DECAY_TIME_CONSTANTS)` (≈ 0.05 % for 7.6 time constants).
+pub const SETTLE_DECAY_TIME_CONSTANTS: f64 = 7.6;
+
+
+/// Leading coefficients of a polynomial sum or difference whose magnitude is at most
+/// `POLY_CANCEL · max(‖p‖∞, ‖q‖∞)` are dropped: one floating-point addition is exact up to
+/// `ε·max(|a|, |b|)`, so a result this small is indistinguishable from exact cancellation
+/// (e.g. the `s²` terms of `(s² + 1) − (s² + s)`). Factor 4 covers the rounding of the
+/// products that usually feed the sum.
+pub const POLY_CANCEL: f64 = 4.0 * EPS;
+
+/// Default relative tolerance of `Poly::trim`: coefficients below `POLY_TRIM · ‖p‖∞` at the
+/// top are treated as zero (100·ε: noise left by a few dozen rounded operations).
+pub const POLY_TRIM: f64 = 100.0 * EPS;
+
+/// Two roots `r`, `q` are a complex-conjugate pair in `Poly::from_roots` when
+/// `|q − conj(r)| ≤ CONJUGATE_PAIR · |r|`, and `r` counts as real when
+/// `|Im r| ≤ CONJUGATE_PAIR · |r|`. Roots computed by eigenvalue or QZ routines can carry
+/// errors of order √ε (double roots), hence √ε = 2⁻²⁶.
+pub const CONJUGATE_PAIR: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Default relative tolerance of `Tf::minreal`: a zero `z` and a pole `p` of the same entry
+/// cancel when `|z − p| ≤ TF_CANCEL · max(1, |p|)`. √ε = 2⁻²⁶, as MATLAB's `minreal`; roots of
+/// multiplicity k are only accurate to ε^{1/k}, so pass a larger tolerance for those.
+pub const TF_CANCEL: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Default relative rank tolerance of the staircase algorithms (`controllable_staircase`,
+/// `minreal`): a singular value is zero when it is at most
+/// `STAIRCASE_RANK · max(‖A‖_F, ‖B‖_F, ‖C‖_F)`, with `STAIRCASE_RANK = √ε = 2⁻²⁶` as MATLAB's
+/// `minreal`. SLICOT TB01UD's `n²·ε` is too tight in practice: a block that is zero in theory
+/// is computed with an error of `ε·‖A‖` amplified by `‖A‖/σ`, where `σ` is the smallest
+/// genuine singular value met earlier in the staircase (single-output chains make `σ` small);
+/// 370·ε·‖A‖ was observed at n = 5 in the randomized tests. √ε leaves room for that while
+/// keeping any mode whose coupling is above 10⁻⁸ relative.
+pub const STAIRCASE_RANK: f64 = 1.490_116_119_384_765_6e-8;
+
+/// A discrete model's `lsim` grid must have spacing `ts` to this relative tolerance
+/// (grids typed as decimals or built by repeated addition drift by ~`k·ε`).
+pub const DISCRETE_GRID_MATCH: f64 = 1e-6;
+
+/// Singularity threshold of the small square matrices that interconnections invert: the loop
+/// matrix `I − D₁D₂` of `feedback`, an LFT, the star product or `connect`, and the `D` of
+/// `inverse`. A matrix `M` of order `k` is treated as singular when its reciprocal 1-norm
+/// condition number `rcond = 1/(‖M‖₁·‖M⁻¹‖₁)` is at most `SINGULAR_RCOND_FACTOR · k · ε`.
+/// Reason: LU with pivoting solves with a relative error of about `k·ε/rcond`, so at the
+/// threshold the closed-loop matrices would keep at most one correct digit.
+pub const SINGULAR_RCOND_FACTOR: f64 = 10.0;

@@ -1,0 +1,578 @@
+//! Reordering of a real Schur form by swapping adjacent diagonal blocks,
+//! $$\tilde Q^\top \begin{pmatrix} T_{11} & T_{12} \\ 0 & T_{22} \end{pmatrix} \tilde Q
+//!   = \begin{pmatrix} \tilde T_{22} & \tilde T_{12} \\ 0 & \tilde T_{11} \end{pmatrix},
+//!   \qquad \Lambda(\tilde T_{ii}) = \Lambda(T_{ii}).$$
+//!
+//! Method: direct swapping of Z. Bai & J. W. Demmel, "On swapping diagonal blocks in real
+//! Schur form", *Linear Algebra Appl.* 186 (1993) 73–95 (LAPACK `dlaexc`). The Sylvester
+//! equation `T₁₁X − XT₂₂ = T₁₂` (at most 4 unknowns) is solved by Gaussian elimination with
+//! complete pivoting and pivots bounded away from zero; the QR factorisation
+//! `[−X; I] = Q̃·[R; 0]` gives the orthogonal `Q̃`. The swap is accepted only if both the weak
+//! test (new subdiagonal block small) and the strong test (the swapped block, with that
+//! block dropped, reproduces the original one) pass with tolerance
+//! [`crate::tol::SCHUR_SWAP_THRESHOLD`]; new 2×2 blocks are re-standardised. Two 1×1 blocks
+//! are swapped by one Givens rotation, which is always stable.
+//!
+//! Reordering a whole Schur form moves each selected block upward by successive swaps, as
+//! LAPACK `dtrexc`/`dtrsen` (Bai & Demmel 1993, §5).
+
+use super::francis::{householder, rotate_cols, standardize_block};
+use super::{RealSchur, block_size_at, blocks_of};
+use crate::LinalgError;
+use crate::tol;
+use faer::{Mat, c64};
+
+/// Swaps the diagonal block of the real Schur form `t` starting at row `j` with the block
+/// that follows it, by an orthogonal similarity that is also applied to the Schur vectors
+/// (`z ← z·Q̃`, so `Z T Zᵀ` is unchanged).
+///
+/// # Arguments
+/// * `t` — `n×n` quasi-upper-triangular with 1×1 and standard 2×2 blocks (as returned by
+///   [`super::real_schur`]); overwritten by the swapped form.
+/// * `z` — `m×n` (usually the `n×n` Schur vectors); its columns `j..j+n₁+n₂` are updated.
+/// * `j` — first row of the upper of the two blocks.
+///
+/// # Tolerances
+/// [`crate::tol::SCHUR_SWAP_THRESHOLD`] (stability test), [`crate::tol::SCHUR_SYLVESTER_PIVOT`].
+///
+/// # Errors
+/// * [`LinalgError::NotSquare`] if `t` is not square, [`LinalgError::DimensionMismatch`] if
+///   `z` has not `n` columns, or `j` is not the first row of a block followed by another.
+/// * [`LinalgError::SwapRejected`] if the eigenvalues of the two blocks are so close that the
+///   swap would perturb `t` by more than the tolerance; `t` and `z` are then unchanged.
+///
+/// # Method
+/// Bai & Demmel (1993) direct swapping; see the module documentation.
+///
+/// # Numerical aspects
+/// Backward stable when accepted: the computed form is the exact swap of `t + E` with
+/// `‖E‖ ≤ 10ε‖D‖` for the swapped block `D`.
+#[doc(alias = "trexc")]
+pub fn swap_adjacent_blocks(
+    t: &mut Mat<f64>,
+    z: &mut Mat<f64>,
+    j: usize,
+) -> Result<(), LinalgError> {
+    let n = t.nrows();
+    if t.ncols() != n {
+        return Err(LinalgError::NotSquare { what: "T", rows: n, cols: t.ncols() });
+    }
+    if z.ncols() != n {
+        return Err(LinalgError::DimensionMismatch {
+            what: "swap_adjacent_blocks",
+            detail: format!("Z is {}×{} but T is {n}×{n}", z.nrows(), z.ncols()),
+        });
+    }
+    if j >= n || (j > 0 && t[(j, j - 1)] != 0.0) {
+        return Err(LinalgError::DimensionMismatch {
+            what: "swap_adjacent_blocks",
+            detail: format!("row {j} is not the first row of a diagonal block of the {n}×{n} T"),
+        });
+    }
+    let n1 = block_size_at(t, j);
+    if j + n1 >= n {
+        return Err(LinalgError::DimensionMismatch {
+            what: "swap_adjacent_blocks",
+            detail: format!("the block at row {j} of the {n}×{n} T is the last one"),
+        });
+    }
+    let n2 = block_size_at(t, j + n1);
+    if n1 == 1 && n2 == 1 {
+        swap_1x1(t, z, j);
+        return Ok(());
+    }
+    let q = swap_transform(t, j, n1, n2)?;
+    let m = n1 + n2;
+    apply_left_t(t, &q, j, m);
+    apply_right(t, &q, j, m, j + m);
+    let zr = z.nrows();
+    apply_right(z, &q, j, m, zr);
+    for r in j + n2..j + m {
+        for c in j..j + n2 {
+            t[(r, c)] = 0.0;
+        }
+    }
+    if n2 == 2 {
+        standardize_block(t, z, j);
+    }
+    if n1 == 2 {
+        standardize_block(t, z, j + n2);
+    }
+    Ok(())
+}
+
+/// Swaps two 1×1 blocks `t(j,j)`, `t(j+1,j+1)` with the rotation that maps the eigenvector
+/// `(t₁₂, t₂₂ − t₁₁)` of `t₂₂` onto `e₁`.
+fn swap_1x1(t: &mut Mat<f64>, z: &mut Mat<f64>, j: usize) {
+    let n = t.nrows();
+    let (t11, t12, t22) = (t[(j, j)], t[(j, j + 1)], t[(j + 1, j + 1)]);
+    let (f, g) = (t12, t22 - t11);
+    let r = f.hypot(g);
+    if r == 0.0 {
+        return;
+    }
+    let (cs, sn) = (f / r, g / r);
+    for c in j..n {
+        let (x, y) = (t[(j, c)], t[(j + 1, c)]);
+        t[(j, c)] = cs * x + sn * y;
+        t[(j + 1, c)] = cs * y - sn * x;
+    }
+    rotate_cols(t, j + 2, j, cs, sn);
+    let zr = z.nrows();
+    rotate_cols(z, zr, j, cs, sn);
+    t[(j, j)] = t22;
+    t[(j + 1, j + 1)] = t11;
+    t[(j + 1, j)] = 0.0;
+}
+
+/// Row-major small dense matrix of size at most 4×4.
+type Small = [[f64; 4]; 4];
+
+/// Computes the orthogonal `Q̃` (m×m, m = n₁+n₂) of a Bai–Demmel swap and runs the stability
+/// tests on the block `D = t[j..j+m, j..j+m]`.
+fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small, LinalgError> {
+    let m = n1 + n2;
+    let mut d: Small = [[0.0; 4]; 4];
+    let mut dnorm = 0.0f64;
+    for r in 0..m {
+        for c in 0..m {
+            d[r][c] = t[(j + r, j + c)];
+            dnorm = dnorm.max(d[r][c].abs());
+        }
+    }
+    let smlnum = tol::schur_underflow_floor(t.nrows());
+    let thresh = (tol::SCHUR_SWAP_THRESHOLD * dnorm).max(smlnum);
+
+    let x = solve_small_sylvester(&d, n1, n2, smlnum);
+
+    // QR of M = [−X; I] (m×n₂) by Householder reflectors; Q̃ = H₀·H₁.
+    let mut mm = [[0.0f64; 2]; 4];
+    for r in 0..n1 {
+        for c in 0..n2 {
+            mm[r][c] = -x[r][c];
+        }
+    }
+    for c in 0..n2 {
+        mm[n1 + c][c] = 1.0;
+    }
+    let mut refl: [(f64, [f64; 4]); 2] = [(0.0, [0.0; 4]); 2];
+    for c in 0..n2 {
+        let mut v = [0.0f64; 4];
+        for r in c..m {
+            v[r - c] = mm[r][c];
+        }
+        let tau = householder(&mut v[..m - c]);
+        let mut u = [0.0f64; 4];
+        u[c] = 1.0;
+        u[c + 1..m].copy_from_slice(&v[1..m - c]);
+        // Apply H_c to the remaining columns of M.
+        for cc in c + 1..n2 {
+            let s: f64 = (c..m).map(|r| u[r] * mm[r][cc]).sum::<f64>() * tau;
+            for r in c..m {
+                mm[r][cc] -= s * u[r];
+            }
+        }
+        refl[c] = (tau, u);
+    }
+    let mut q: Small = [[0.0; 4]; 4];
+    for (r, row) in q.iter_mut().enumerate().take(m) {
+        row[r] = 1.0;
+    }
+    // Q̃ = H₀ H₁ … : apply the reflectors to I from the left in reverse order.
+    for c in (0..n2).rev() {
+        let (tau, u) = refl[c];
+        for col in 0..m {
+            let s: f64 = (0..m).map(|r| u[r] * q[r][col]).sum::<f64>() * tau;
+            for r in 0..m {
+                q[r][col] -= s * u[r];
+            }
+        }
+    }
+
+    // D' = Q̃ᵀ D Q̃.
+    let dq = mul(&d, &q, m, false, false);
+    let dp = mul(&q, &dq, m, true, false);
+    // Weak test: the new subdiagonal block D'[n₂.., ..n₂] must be negligible.
+    let mut weak = 0.0f64;
+    for r in n2..m {
+        for c in 0..n2 {
+            weak = weak.max(dp[r][c].abs());
+        }
+    }
+    if weak > thresh {
+        return Err(LinalgError::SwapRejected { index: j });
+    }
+    // Strong test: Q̃·D''·Q̃ᵀ must reproduce D, with D'' = D' without that block.
+    let mut dpp = dp;
+    for r in n2..m {
+        for c in 0..n2 {
+            dpp[r][c] = 0.0;
+        }
+    }
+    let back = mul(&mul(&q, &dpp, m, false, false), &q, m, false, true);
+    let mut strong = 0.0f64;
+    for r in 0..m {
+        for c in 0..m {
+            strong = strong.max((back[r][c] - d[r][c]).abs());
+        }
+    }
+    if strong > thresh {
+        return Err(LinalgError::SwapRejected { index: j });
+    }
+    Ok(q)
+}
+
+/// `op(a)·op(b)` for the leading m×m parts (`op` = transpose when the flag is set).
+fn mul(a: &Small, b: &Small, m: usize, ta: bool, tb: bool) -> Small {
+    let mut c: Small = [[0.0; 4]; 4];
+    for i in 0..m {
+        for j in 0..m {
+            let mut s = 0.0;
+            for k in 0..m {
+                let x = if ta { a[k][i] } else { a[i][k] };
+                let y = if tb { b[j][k] } else { b[k][j] };
+                s += x * y;
+            }
+            c[i][j] = s;
+        }
+    }
+    c
+}
+
+/// Solves `T₁₁X − XT₂₂ = T₁₂` for the n₁×n₂ `X`, with `T₁₁ = d[..n₁, ..n₁]`,
+/// `T₂₂ = d[n₁.., n₁..]` and `T₁₂ = d[..n₁, n₁..]`, through the Kronecker system
+/// `(I ⊗ T₁₁ − T₂₂ᵀ ⊗ I)·vec X = vec T₁₂` by Gaussian elimination with complete pivoting,
+/// pivots raised to at least `smin` (LAPACK `dlasy2`'s approach).
+fn solve_small_sylvester(d: &Small, n1: usize, n2: usize, smlnum: f64) -> [[f64; 2]; 2] {
+    let k = n1 * n2;
+    let mut tmax = 0.0f64;
+    for r in 0..n1 + n2 {
+        for c in 0..n1 + n2 {
+            if (r < n1) == (c < n1) {
+                tmax = tmax.max(d[r][c].abs());
+            }
+        }
+    }
+    let smin = (tol::SCHUR_SYLVESTER_PIVOT * tmax).max(smlnum);
+    // Unknown index of X[p][q] is p + n1*q.
+    let mut a: Small = [[0.0; 4]; 4];
+    let mut b = [0.0f64; 4];
+    for q in 0..n2 {
+        for p in 0..n1 {
+            let row = p + n1 * q;
+            b[row] = d[p][n1 + q];
+            for r in 0..n1 {
+                a[row][r + n1 * q] += d[p][r];
+            }
+            for r in 0..n2 {
+                a[row][p + n1 * r] -= d[n1 + r][n1 + q];
+            }
+        }
+    }
+    // Complete pivoting.
+    let mut colperm = [0usize, 1, 2, 3];
+    for s in 0..k {
+        let (mut pr, mut pc, mut best) = (s, s, -1.0f64);
+        for r in s..k {
+            for c in s..k {
+                if a[r][c].abs() > best {
+                    best = a[r][c].abs();
+                    pr = r;
+                    pc = c;
+                }
+            }
+        }
+        a.swap(s, pr);
+        b.swap(s, pr);
+        for row in a.iter_mut() {
+            row.swap(s, pc);
+        }
+        colperm.swap(s, pc);
+        if a[s][s].abs() < smin {
+            a[s][s] = smin;
+        }
+        for r in s + 1..k {
+            let f = a[r][s] / a[s][s];
+            if f != 0.0 {
+                for c in s..k {
+                    a[r][c] -= f * a[s][c];
+                }
+                b[r] -= f * b[s];
+            }
+        }
+    }
+    let mut y = [0.0f64; 4];
+    for s in (0..k).rev() {
+        let mut acc = b[s];
+        for c in s + 1..k {
+            acc -= a[s][c] * y[c];
+        }
+        y[s] = acc / a[s][s];
+    }
+    let mut x = [[0.0f64; 2]; 2];
+    for s in 0..k {
+        let idx = colperm[s];
+        x[idx % n1][idx / n1] = y[s];
+    }
+    x
+}
+
+/// `t[j..j+m, j..n] ← Q̃ᵀ·t[j..j+m, j..n]`.
+fn apply_left_t(t: &mut Mat<f64>, q: &Small, j: usize, m: usize) {
+    let n = t.ncols();
+    let mut col = [0.0f64; 4];
+    for c in j..n {
+        for r in 0..m {
+            col[r] = t[(j + r, c)];
+        }
+        for r in 0..m {
+            let mut s = 0.0;
+            for k in 0..m {
+                s += q[k][r] * col[k];
+            }
+            t[(j + r, c)] = s;
+        }
+    }
+}
+
+/// `x[0..rows, j..j+m] ← x[0..rows, j..j+m]·Q̃`.
+fn apply_right(x: &mut Mat<f64>, q: &Small, j: usize, m: usize, rows: usize) {
+    let mut row = [0.0f64; 4];
+    for i in 0..rows {
+        for c in 0..m {
+            row[c] = x[(i, j + c)];
+        }
+        for c in 0..m {
+            let mut s = 0.0;
+            for k in 0..m {
+                s += row[k] * q[k][c];
+            }
+            x[(i, j + c)] = s;
+        }
+    }
+}
+
+/// Reorders the real Schur form `s` so that the eigenvalues chosen by `select` lead:
+/// afterwards `T[..m, ..m]` holds exactly the selected eigenvalues and the first `m` columns
+/// of `Z` span the corresponding invariant subspace of `A = Z T Zᵀ`.
+///
+/// A complex pair is selected if `select` accepts either member. `select` is evaluated once
+/// per block, on the eigenvalues before reordering, so eigenvalues on a selection boundary
+/// do not flip while they are moved.
+///
+/// # Arguments
+/// * `s` — a real Schur form (standard 2×2 blocks), updated in place.
+/// * `select` — predicate on eigenvalues.
+///
+/// # Errors
+/// * [`LinalgError::NotSquare`] / [`LinalgError::DimensionMismatch`] if `t` is not square or
+///   `z` has not as many columns as `t`.
+/// * [`LinalgError::SwapRejected`] if a swap is rejected (eigenvalues too close to separate
+///   stably, LAPACK `dtrsen` INFO = 1). `s` is then a valid Schur form (`A = Z T Zᵀ` still
+///   holds) that is only partially reordered.
+///
+/// # Method
+/// LAPACK `dtrsen`/`dtrexc` ordering by successive [`swap_adjacent_blocks`] (Bai & Demmel
+/// 1993). Should a selected 2×2 block split into two real eigenvalues during the swaps
+/// (possible only for an almost-real pair), both halves stay selected and are moved.
+///
+/// # Returns
+/// `m`, the dimension of the selected invariant subspace (LAPACK `dtrsen`'s `M`).
+#[doc(alias = "trsen")]
+pub fn reorder_real_schur(
+    s: &mut RealSchur,
+    select: impl Fn(c64) -> bool,
+) -> Result<usize, LinalgError> {
+    let n = s.t.nrows();
+    if s.t.ncols() != n {
+        return Err(LinalgError::NotSquare { what: "T", rows: n, cols: s.t.ncols() });
+    }
+    if s.z.ncols() != n {
+        return Err(LinalgError::DimensionMismatch {
+            what: "reorder_real_schur",
+            detail: format!("Z is {}×{} but T is {n}×{n}", s.z.nrows(), s.z.ncols()),
+        });
+    }
+    // (size, selected) per block, in diagonal order.
+    let mut list: Vec<(usize, bool)> = blocks_of(&s.t)
+        .into_iter()
+        .map(|(start, size)| {
+            let lam = super::block_eigenvalues(&s.t, start, size)[0];
+            (size, select(lam) || select(lam.conj()))
+        })
+        .collect();
+    let mut done = 0usize; // list entries already in the leading selected part
+    let mut lead = 0usize; // their total size
+    while let Some(i) = (done..list.len()).find(|&i| list[i].1) {
+        let mut p = i;
+        let mut here: usize = lead + list[done..i].iter().map(|e| e.0).sum::<usize>();
+        while p > done {
+            let prev = here - list[p - 1].0;
+            let (moving, other) = (list[p].0, list[p - 1].0);
+            swap_adjacent_blocks(&mut s.t, &mut s.z, prev)?;
+            // Re-read the sizes: a 2×2 block may have split into two 1×1 blocks.
+            let mut new_entries = Vec::with_capacity(4);
+            let mut r = prev;
+            while r < prev + moving {
+                let size = block_size_at(&s.t, r);
+                new_entries.push((size, true));
+                r += size;
+            }
+            while r < prev + moving + other {
+                let size = block_size_at(&s.t, r);
+                new_entries.push((size, false));
+                r += size;
+            }
+            list.splice(p - 1..=p, new_entries);
+            // The leading piece of the moving block is now at p − 1; a split-off second piece
+            // (selected) is left behind and picked up by the outer loop.
+            p -= 1;
+            here = prev;
+        }
+        lead += list[done].0;
+        done += 1;
+    }
+    Ok(lead)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{real_schur, tests_support::check_real_schur};
+    use super::*;
+    use testkit::strategies::{rng, with_spectrum};
+
+    #[test]
+    fn swap_all_block_size_combinations() {
+        let mut r = rng(11);
+        // Spectrum with 1×1 and 2×2 blocks in every adjacent combination.
+        let a = with_spectrum(&mut r, &[1.0, -2.0, 3.0], &[(0.5, 2.0), (-1.0, 1.0)]);
+        let mut s = real_schur(a.as_ref()).unwrap();
+        let before = {
+            let mut e = s.eigenvalues();
+            e.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+            e
+        };
+        for _round in 0..3 {
+            let blocks = s.blocks();
+            // Swap from the bottom up: the blocks above the current one are unchanged.
+            for &(j, n1) in blocks.iter().rev().skip(1) {
+                let n2 = block_size_at(&s.t, j + n1);
+                let lam_up = s.eigenvalues()[j];
+                swap_adjacent_blocks(&mut s.t, &mut s.z, j).unwrap();
+                check_real_schur(a.as_ref(), &s, 1e-12);
+                // The eigenvalue that was on top is now below.
+                let lam_new = s.eigenvalues()[j + n2];
+                assert!((lam_new - lam_up).norm() < 1e-10, "{lam_new} vs {lam_up}, n1={n1}");
+            }
+        }
+        let mut after = s.eigenvalues();
+        after.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+        for (x, y) in before.iter().zip(&after) {
+            assert!((x - y).norm() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn swap_bad_arguments() {
+        let mut t = Mat::<f64>::identity(3, 3);
+        let mut z = Mat::<f64>::identity(3, 3);
+        assert!(matches!(
+            swap_adjacent_blocks(&mut t, &mut z, 2),
+            Err(LinalgError::DimensionMismatch { .. })
+        ));
+        assert!(matches!(
+            swap_adjacent_blocks(&mut t, &mut z, 7),
+            Err(LinalgError::DimensionMismatch { .. })
+        ));
+        let mut z2 = Mat::<f64>::identity(3, 2);
+        assert!(matches!(
+            swap_adjacent_blocks(&mut t, &mut z2, 0),
+            Err(LinalgError::DimensionMismatch { .. })
+        ));
+        let mut t2 = Mat::<f64>::zeros(3, 2);
+        assert!(matches!(
+            swap_adjacent_blocks(&mut t2, &mut z, 0),
+            Err(LinalgError::NotSquare { .. })
+        ));
+        // Row 1 is inside a 2×2 block.
+        let mut t3 = Mat::<f64>::from_fn(3, 3, |i, j| match (i, j) {
+            (0, 1) => 1.0,
+            (1, 0) => -1.0,
+            _ => 0.0,
+        });
+        assert!(matches!(
+            swap_adjacent_blocks(&mut t3, &mut z, 1),
+            Err(LinalgError::DimensionMismatch { .. })
+        ));
+    }
+
+    #[test]
+    fn swap_rejected_for_equal_pairs_is_clean_or_accurate() {
+        // Two 2×2 blocks with identical eigenvalues and a large coupling: the Sylvester
+        // equation is singular. Either the swap is rejected and T is untouched, or it is
+        // accepted and still a backward-stable Schur form.
+        let mut t = Mat::<f64>::zeros(4, 4);
+        for k in [0, 2] {
+            t[(k, k)] = 1.0;
+            t[(k + 1, k + 1)] = 1.0;
+            t[(k, k + 1)] = 2.0;
+            t[(k + 1, k)] = -0.5;
+        }
+        for i in 0..2 {
+            for j in 2..4 {
+                t[(i, j)] = 1e3 * (1.0 + (i + j) as f64);
+            }
+        }
+        let a = t.clone();
+        let mut s = RealSchur { t, z: Mat::identity(4, 4) };
+        match swap_adjacent_blocks(&mut s.t, &mut s.z, 0) {
+            Err(LinalgError::SwapRejected { index: 0 }) => {
+                assert_eq!(s.t, a);
+                assert_eq!(s.z, Mat::<f64>::identity(4, 4));
+            }
+            Ok(()) => check_real_schur(a.as_ref(), &s, 1e-12),
+            Err(e) => panic!("unexpected error {e}"),
+        }
+    }
+}
+#[cfg(test)]
+mod scratch_probe {
+    use super::*;
+    use rand::Rng;
+    #[test]
+    fn probe() {
+        let mut out = String::new();
+        let mut r = testkit::strategies::rng(5);
+        let mut rejected = 0;
+        let mut worst = 0.0f64;
+        for trial in 0..20000 {
+            let n1 = if trial % 3 == 0 { 1 } else { 2 };
+            let n2 = if trial % 3 == 1 { 1 } else { 2 };
+            let n = n1 + n2;
+            let mut t = Mat::<f64>::zeros(n, n);
+            let d: f64 = 10f64.powf(r.random_range(-12.0..0.0));
+            let c: f64 = 10f64.powf(r.random_range(-2.0..10.0));
+            let fill = |t: &mut Mat<f64>, k: usize, sz: usize, re: f64, r: &mut rand::rngs::StdRng| {
+                if sz == 1 { t[(k, k)] = re; } else {
+                    let b: f64 = 10f64.powf(r.random_range(-3.0..3.0));
+                    let w: f64 = r.random_range(0.1..2.0);
+                    t[(k, k)] = re; t[(k+1, k+1)] = re; t[(k, k+1)] = b * w; t[(k+1, k)] = -w / b;
+                }
+            };
+            fill(&mut t, 0, n1, 1.0, &mut r);
+            fill(&mut t, n1, n2, 1.0 + d, &mut r);
+            for i in 0..n1 { for j in n1..n { t[(i, j)] = c * r.random_range(-1.0..1.0); } }
+            let a = t.clone();
+            let mut z = Mat::<f64>::identity(n, n);
+            match swap_adjacent_blocks(&mut t, &mut z, 0) {
+                Err(_) => rejected += 1,
+                Ok(()) => {
+                    let res = (&z * &t * z.transpose() - &a).norm_l2() / a.norm_l2();
+                    worst = worst.max(res);
+                }
+            }
+        }
+        out += &format!("rejected {rejected} / 20000, worst accepted backward error {worst:e}\n");
+        panic!("{out}");
+    }
+}

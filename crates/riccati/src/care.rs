@@ -1,0 +1,315 @@
+//! The continuous algebraic Riccati equation: problem, options and solution types, and the
+//! drivers [`care`] (LQ-type, `R > 0` weights) and [`care_hamiltonian`] (any symmetric
+//! quadratic term, as in H∞ synthesis).
+//!
+//! $$A^\top X + XA - (XB + S)R^{-1}(B^\top X + S^\top) + Q = 0$$
+//!
+//! The algorithms are in [`crate::care_schur`] (Laub's Hamiltonian Schur method),
+//! [`crate::care_qz`] (extended pencil, SLICOT `SB02OD`) and [`crate::newton`] (Kleinman
+//! refinement).
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef, c64};
+
+use crate::care_qz::Time;
+use crate::check;
+use crate::error::RiccatiError;
+use crate::newton::{Linearization, refine};
+use crate::tol::{EPS, NEWTON_MAX_ITER, SINGULAR_R_FACTOR};
+
+/// Data of a continuous algebraic Riccati equation
+/// `AᵀX + XA − (XB + S)R⁻¹(BᵀX + Sᵀ) + Q = 0`.
+#[derive(Debug, Clone, Copy)]
+pub struct CareProblem<'a> {
+    /// State matrix `A` (`n×n`).
+    pub a: MatRef<'a, f64>,
+    /// Input matrix `B` (`n×m`).
+    pub b: MatRef<'a, f64>,
+    /// State weight `Q` (`n×n`, symmetric).
+    pub q: MatRef<'a, f64>,
+    /// Input weight `R` (`m×m`, symmetric, nonsingular).
+    pub r: MatRef<'a, f64>,
+    /// Cross weight `S` (`n×m`); `None` means `S = 0`.
+    pub s: Option<MatRef<'a, f64>>,
+}
+
+/// Which algorithm solves the Riccati equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CareMethod {
+    /// Ordered real Schur form of the `2n×2n` Hamiltonian matrix (Laub 1979, SLICOT
+    /// `SB02MD`). Forms `R⁻¹`: the method of choice when `R` is well conditioned.
+    #[default]
+    Schur,
+    /// Ordered QZ form of the `(2n+m)`-order extended pencil compressed to `2n` (Van Dooren
+    /// 1981, SLICOT `SB02OD`). Never inverts `R`: use it for ill-conditioned `R`.
+    ExtendedPencil,
+}
+
+/// Options of [`care`] and [`care_hamiltonian`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CareOptions {
+    /// The algorithm.
+    pub method: CareMethod,
+    /// Maximum number of Newton (Kleinman) refinement steps after the direct solve
+    /// (`0` disables refinement). Steps are only taken while they reduce the residual and
+    /// it is above `ε`. Default [`NEWTON_MAX_ITER`].
+    pub refine_steps: usize,
+    /// Relative tolerance of the imaginary-axis test: an eigenvalue with `|Re λ| ≤
+    /// imag_axis_tol · ‖H‖₁` counts as being on the axis. `0.0` selects the default
+    /// [`crate::tol::IMAG_AXIS_FACTOR`]` · 2n · ε`.
+    pub imag_axis_tol: f64,
+}
+
+impl Default for CareOptions {
+    fn default() -> Self {
+        Self { method: CareMethod::Schur, refine_steps: NEWTON_MAX_ITER, imag_axis_tol: 0.0 }
+    }
+}
+
+/// The stabilizing solution of a CARE and its diagnostics.
+#[derive(Debug, Clone)]
+pub struct CareSolution {
+    /// The stabilizing solution `X` (`n×n`, symmetric).
+    pub x: Mat<f64>,
+    /// The optimal gain `K = R⁻¹(BᵀX + Sᵀ)` (`m×n`); `u = −Kx`.
+    pub k: Mat<f64>,
+    /// Eigenvalues of the closed loop `A − BK` (all with `Re λ < 0`).
+    pub closed_loop_poles: Vec<c64>,
+    /// Relative residual
+    /// `‖AᵀX + XA − (XB+S)K + Q‖_F / (2‖AᵀX‖_F + ‖(XB+S)K‖_F + ‖Q‖_F)`
+    /// (for `S = 0` this is the `relres` of the CAREX benchmark collection).
+    pub residual: f64,
+    /// Reciprocal 1-norm condition number of the basis block `U₁₁` whose inverse gives
+    /// `X = U₂₁U₁₁⁻¹` (SLICOT `SB02MD`'s `RCOND`); small values mean `X` is large or
+    /// ill-determined.
+    pub rcond: f64,
+    /// The method that produced the direct solution.
+    pub method: CareMethod,
+    /// Number of Newton refinement steps accepted.
+    pub refinement_steps: usize,
+}
+
+/// Solves the continuous algebraic Riccati equation for its stabilizing solution.
+///
+/// $$A^\top X + XA - (XB + S)R^{-1}(B^\top X + S^\top) + Q = 0$$
+///
+/// # Arguments
+///
+/// * `p.a` — `n×n`; `p.b` — `n×m`; `p.q` — `n×n` symmetric; `p.r` — `m×m` symmetric
+///   nonsingular; `p.s` — `n×m` or `None`.
+/// * `opts` — method, refinement and tolerance ([`CareOptions::default`] is Schur plus
+///   Newton refinement).
+///
+/// # Tolerances
+///
+/// Imaginary-axis test `|Re λ| ≤ 100·2n·ε·‖H‖₁` by default ([`CareOptions::imag_axis_tol`]);
+/// `R` singular when `rcond₁(R) ≤ ε`; `U₁₁` singular when `rcond₁(U₁₁) ≤ ε`.
+///
+/// # Errors
+///
+/// * [`RiccatiError::NotSquare`], [`RiccatiError::DimensionMismatch`],
+///   [`RiccatiError::NonFinite`], [`RiccatiError::NotSymmetric`] (`Q`, `R`) for bad input.
+/// * [`RiccatiError::SingularR`] if `R` is singular to working precision (Schur method), or
+///   exactly singular (either method: the equation is then undefined).
+/// * [`RiccatiError::ImaginaryAxisEigenvalues`] if the Hamiltonian has eigenvalues on (or
+///   within tolerance of) the imaginary axis, e.g. `(A, B)` not stabilizable or `(Q, A)` with
+///   unobservable modes on the axis.
+/// * [`RiccatiError::NoStabilizingSolution`] if the stable subspace is not a graph.
+/// * [`RiccatiError::Linalg`] if a Schur/QZ iteration fails or reordering is rejected.
+///
+/// # Method
+///
+/// [`CareMethod::Schur`]: Laub (1979); [`CareMethod::ExtendedPencil`]: Van Dooren (1981);
+/// then Newton–Kleinman refinement (Kleinman 1968) in residual-correction form.
+///
+/// # Numerical aspects
+///
+/// The direct methods are backward stable for the Hamiltonian (pencil), not for the
+/// equation; [`CareSolution::residual`] measures the latter. `rcond` is the conditioning of
+/// the basis change, as SLICOT reports it, not the condition number of the equation.
+///
+/// # Example
+///
+/// ```
+/// use riccati::{CareOptions, CareProblem, care};
+/// let a = faer::mat![[0.0, 1.0], [0.0, 0.0]];
+/// let b = faer::mat![[0.0], [1.0]];
+/// let q = faer::mat![[1.0, 0.0], [0.0, 0.0]];
+/// let r = faer::mat![[1.0]];
+/// let p = CareProblem { a: a.as_ref(), b: b.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
+/// let sol = care(&p, &CareOptions::default()).unwrap();
+/// // Double integrator: X = [[√2, 1], [1, √2]].
+/// assert!((sol.x[(0, 0)] - 2f64.sqrt()).abs() < 1e-12);
+/// assert!(sol.closed_loop_poles.iter().all(|l| l.re < 0.0));
+/// ```
+#[doc(alias = "are")]
+pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, RiccatiError> {
+    let (n, m) = check_problem(p)?;
+    let s = p.s.map_or_else(|| Mat::<f64>::zeros(n, m), |s| s.to_owned());
+    let rcond_r = if m == 0 { 1.0 } else { linalg::cond::rcond1(p.r)? };
+    if rcond_r == 0.0 || (opts.method == CareMethod::Schur && rcond_r <= SINGULAR_R_FACTOR * EPS) {
+        return Err(RiccatiError::SingularR { m, rcond: rcond_r });
+    }
+    let lu = p.r.partial_piv_lu();
+    let (x, rcond) = match opts.method {
+        CareMethod::Schur => {
+            // Ã = A − B R⁻¹ Sᵀ, G = B R⁻¹ Bᵀ, Q̃ = Q − S R⁻¹ Sᵀ.
+            let rinv_bt = lu.solve(p.b.transpose());
+            let rinv_st = lu.solve(s.transpose());
+            let at = p.a - p.b * &rinv_st;
+            let mut g = p.b * &rinv_bt;
+            check::symmetrize(&mut g);
+            let mut qt = p.q - &s * &rinv_st;
+            check::symmetrize(&mut qt);
+            crate::care_schur::solve(at.as_ref(), g.as_ref(), qt.as_ref(), opts.imag_axis_tol)?
+        }
+        CareMethod::ExtendedPencil => crate::care_qz::solve(
+            Time::Continuous,
+            p.a,
+            p.b,
+            p.q,
+            p.r,
+            s.as_ref(),
+            opts.imag_axis_tol,
+        )?,
+    };
+    let eval = |x: &Mat<f64>| -> Result<Linearization, RiccatiError> {
+        let xbs = x * p.b + &s;
+        let k = lu.solve(xbs.transpose());
+        let atx = p.a.transpose() * x;
+        let quad = &xbs * &k;
+        let res = &atx + atx.transpose() - &quad + p.q;
+        let denom = 2.0 * check::frob(atx.as_ref()) + check::frob(quad.as_ref()) + check::frob(p.q);
+        let relres = if denom > 0.0 { check::frob(res.as_ref()) / denom } else { 0.0 };
+        Ok(Linearization { residual: res, relres, closed_loop: p.a - p.b * &k })
+    };
+    let (x, lin, refinement_steps) = refine(Time::Continuous, x, eval, opts.refine_steps)?;
+    let k = lu.solve((&x * p.b + &s).transpose());
+    let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+    Ok(CareSolution {
+        x,
+        k,
+        closed_loop_poles,
+        residual: lin.relres,
+        rcond,
+        method: opts.method,
+        refinement_steps,
+    })
+}
+
+/// The stabilizing solution of an indefinite (H∞-type) CARE and its diagnostics.
+#[derive(Debug, Clone)]
+pub struct HamiltonianSolution {
+    /// The stabilizing solution `X` (`n×n`, symmetric).
+    pub x: Mat<f64>,
+    /// Eigenvalues of the closed loop `A + GX` (all with `Re λ < 0`).
+    pub closed_loop_poles: Vec<c64>,
+    /// Relative residual `‖AᵀX + XA + XGX + Q‖_F / (2‖AᵀX‖_F + ‖XGX‖_F + ‖Q‖_F)`.
+    pub residual: f64,
+    /// Reciprocal 1-norm condition number of `U₁₁` (see [`CareSolution::rcond`]).
+    pub rcond: f64,
+    /// Number of Newton refinement steps accepted.
+    pub refinement_steps: usize,
+}
+
+/// Solves the Riccati equation `AᵀX + XA + XGX + Q = 0` with an arbitrary symmetric `G`,
+/// through its Hamiltonian matrix `H = [[A, G], [−Q, −Aᵀ]]`.
+///
+/// $$A^\top X + XA + XGX + Q = 0$$
+///
+/// This is the equation of H∞ synthesis, `G = B₁B₁ᵀ/γ² − B₂B₂ᵀ` (indefinite); the LQ case is
+/// `G = −BR⁻¹Bᵀ`. The solution returned is the stabilizing one (`A + GX` Hurwitz).
+///
+/// # Arguments
+///
+/// * `a` — `n×n`; `g` — `n×n` symmetric (any inertia); `q` — `n×n` symmetric.
+/// * `opts` — refinement and the imaginary-axis tolerance; `method` must be
+///   [`CareMethod::Schur`] (there is no `R` for the extended pencil to avoid inverting).
+///
+/// # Errors
+///
+/// * Size, finiteness and symmetry errors as [`care`];
+///   [`RiccatiError::InvalidOption`] for `method = ExtendedPencil`.
+/// * [`RiccatiError::ImaginaryAxisEigenvalues`] naming the eigenvalue of `H` closest to the
+///   imaginary axis when some `|Re λ| ≤ tol·‖H‖₁`: no stabilizing solution exists (for H∞:
+///   `γ` is too small).
+/// * [`RiccatiError::NoStabilizingSolution`] if the stable subspace is not a graph (H∞: the
+///   Riccati solution would be infinite).
+///
+/// # Method
+///
+/// Laub's Schur method on the Hamiltonian (with the scalar scaling of SLICOT `SB02MD`), then
+/// Newton–Kleinman refinement.
+///
+/// # Example
+///
+/// ```
+/// use riccati::{CareOptions, care_hamiltonian};
+/// // Scalar: 2ax + g x² + q = 0 with a = -1, g = 0.5, q = 1 → x = 2 − √2 (stabilizing).
+/// let a = faer::mat![[-1.0]];
+/// let g = faer::mat![[0.5]];
+/// let q = faer::mat![[1.0]];
+/// let sol = care_hamiltonian(a.as_ref(), g.as_ref(), q.as_ref(), &CareOptions::default()).unwrap();
+/// assert!((sol.x[(0, 0)] - (2.0 - 2f64.sqrt())).abs() < 1e-14);
+/// ```
+pub fn care_hamiltonian(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &CareOptions,
+) -> Result<HamiltonianSolution, RiccatiError> {
+    let n = check::square("A", a)?;
+    check::shape("G", g, n, n)?;
+    check::shape("Q", q, n, n)?;
+    check::finite("A", a)?;
+    check::finite("G", g)?;
+    check::finite("Q", q)?;
+    check::symmetric("G", g)?;
+    check::symmetric("Q", q)?;
+    if opts.method != CareMethod::Schur {
+        return Err(RiccatiError::InvalidOption {
+            what: "method",
+            detail: "care_hamiltonian has no R to keep uninverted; use CareMethod::Schur".into(),
+        });
+    }
+    let neg_g = Mat::from_fn(n, n, |i, j| -0.5 * (g[(i, j)] + g[(j, i)]));
+    let (x, rcond) = crate::care_schur::solve(a, neg_g.as_ref(), q, opts.imag_axis_tol)?;
+    let eval = |x: &Mat<f64>| -> Result<Linearization, RiccatiError> {
+        let atx = a.transpose() * x;
+        let quad = x * g * x;
+        let res = &atx + atx.transpose() + &quad + q;
+        let denom = 2.0 * check::frob(atx.as_ref()) + check::frob(quad.as_ref()) + check::frob(q);
+        let relres = if denom > 0.0 { check::frob(res.as_ref()) / denom } else { 0.0 };
+        Ok(Linearization { residual: res, relres, closed_loop: a + g * x })
+    };
+    let (x, lin, refinement_steps) = refine(Time::Continuous, x, eval, opts.refine_steps)?;
+    let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+    Ok(HamiltonianSolution { x, closed_loop_poles, residual: lin.relres, rcond, refinement_steps })
+}
+
+/// Checks sizes, finiteness and symmetry of a CARE/DARE problem; returns `(n, m)`.
+pub(crate) fn check_problem(p: &CareProblem<'_>) -> Result<(usize, usize), RiccatiError> {
+    let n = check::square("A", p.a)?;
+    let m = check::rows("B", p.b, n)?;
+    check::shape("Q", p.q, n, n)?;
+    check::shape("R", p.r, m, m)?;
+    if let Some(s) = p.s {
+        check::shape("S", s, n, m)?;
+        check::finite("S", s)?;
+    }
+    check::finite("A", p.a)?;
+    check::finite("B", p.b)?;
+    check::finite("Q", p.q)?;
+    check::finite("R", p.r)?;
+    check::symmetric("Q", p.q)?;
+    check::symmetric("R", p.r)?;
+    Ok((n, m))
+}
+
+/// Eigenvalues of a (closed-loop) matrix.
+pub(crate) fn poles(a: MatRef<'_, f64>) -> Result<Vec<c64>, RiccatiError> {
+    if a.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    Ok(linalg::schur::real_schur(a)?.eigenvalues())
+}

@@ -1,0 +1,277 @@
+//! Controllability and observability: the Kalman matrices and the Popov–Belevitch–Hautus
+//! (PBH) rank tests
+//!
+//! $$ \operatorname{rank}\,[A - \lambda I,\; B] = n \quad\text{and}\quad
+//!    \operatorname{rank}\begin{bmatrix} A - \lambda I \\ C \end{bmatrix} = n
+//!    \quad\text{for every eigenvalue } \lambda \text{ of } A. $$
+//!
+//! Method: Hautus, "Controllability and observability conditions of linear autonomous
+//! systems", *Indag. Math.* 31 (1969); see also Kailath, *Linear Systems* (1980), §2.4. The
+//! rank at each computed eigenvalue is decided from the smallest singular value of the
+//! complex matrix (faer's SVD), which, unlike the rank of the Kalman matrix
+//! `[B AB … Aⁿ⁻¹B]`, does not suffer from the growth of the powers of `A`. Stabilizability and
+//! detectability apply the same test only to the modes that are not stable.
+
+use crate::analysis::poles::{eigenvalues, frob};
+use crate::error::Result;
+use crate::model::{Ss, Time};
+use crate::tol;
+use faer::{Mat, MatRef, c64};
+use linalg::LinalgError;
+
+/// Controllability matrix `[B, AB, A²B, …, Aⁿ⁻¹B]` (n × n·m).
+///
+/// Prefer the PBH tests ([`controllability`]) for deciding controllability: the powers of `A`
+/// make this matrix badly scaled.
+pub fn ctrb(sys: &Ss) -> Mat<f64> {
+    krylov(sys.a(), sys.b())
+}
+
+/// Observability matrix `[C; CA; CA²; …; CAⁿ⁻¹]` (n·p × n).
+pub fn obsv(sys: &Ss) -> Mat<f64> {
+    krylov(sys.a().transpose(), sys.c().transpose()).transpose().to_owned()
+}
+
+fn krylov(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
+    let (n, m) = (b.nrows(), b.ncols());
+    let mut k = Mat::<f64>::zeros(n, n * m);
+    let mut blk = b.to_owned();
+    for i in 0..n {
+        k.submatrix_mut(0, i * m, n, m).copy_from(&blk);
+        if i + 1 < n {
+            blk = a * &blk;
+        }
+    }
+    k
+}
+
+/// The PBH test at one eigenvalue.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PbhMode {
+    /// The eigenvalue `λ` of `A` tested.
+    pub eigenvalue: c64,
+    /// Smallest singular value of `[A − λI, B]` (controllability) or `[A − λI; C]` (observability).
+    pub sigma_min: f64,
+    /// `sigma_min > tol`: the mode is controllable (observable).
+    pub passes: bool,
+}
+
+/// Outcome of a PBH test over a set of modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PbhTest {
+    /// Every mode tested (all eigenvalues for controllability/observability, the non-stable
+    /// ones for stabilizability/detectability), complex pairs both listed.
+    pub modes: Vec<PbhMode>,
+    /// Rank tolerance: `tol::PBH_RANK · n · max(1, ‖[A B]‖_F)` (resp. `‖[A; C]‖_F`).
+    pub tol: f64,
+    /// `true` when every tested mode passes.
+    pub passed: bool,
+}
+
+impl PbhTest {
+    /// The eigenvalues that fail the test (uncontrollable / unobservable modes).
+    pub fn failing(&self) -> Vec<c64> {
+        self.modes.iter().filter(|m| !m.passes).map(|m| m.eigenvalue).collect()
+    }
+}
+
+/// Which modes to test.
+#[derive(Clone, Copy)]
+enum Modes {
+    All,
+    /// Only modes that are not stable in the given time domain.
+    Unstable(Time),
+}
+
+/// PBH on `[A − λI, B]` for the selected eigenvalues of `A`.
+fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, which: Modes) -> Result<PbhTest> {
+    let (n, m) = (b.nrows(), b.ncols());
+    let norm = (frob(a).powi(2) + frob(b).powi(2)).sqrt();
+    let tol = tol::PBH_RANK * n as f64 * norm.max(1.0);
+    let stab_tol = tol::STABILITY * frob(a).max(1.0);
+    let eigs = eigenvalues(a, "eigenvalues of A (PBH test)")?;
+    let mut modes = Vec::new();
+    for &l in eigs.iter().filter(|l| l.im >= 0.0) {
+        let tested = match which {
+            Modes::All => true,
+            Modes::Unstable(Time::Continuous) => l.re >= -stab_tol,
+            Modes::Unstable(Time::Discrete { .. }) => l.norm() >= 1.0 - stab_tol,
+        };
+        if !tested {
+            continue;
+        }
+        let p = Mat::<c64>::from_fn(n, n + m, |i, j| {
+            if j < n {
+                c64::new(a[(i, j)], 0.0) - if i == j { l } else { c64::new(0.0, 0.0) }
+            } else {
+                c64::new(b[(i, j - n)], 0.0)
+            }
+        });
+        let sv = p.singular_values().map_err(|_| LinalgError::NoConvergence { what: "SVD (PBH test)", iterations: 0 })?;
+        let sigma_min = sv.iter().copied().fold(f64::INFINITY, f64::min);
+        let mode = PbhMode { eigenvalue: l, sigma_min, passes: sigma_min > tol };
+        modes.push(mode);
+        if l.im > 0.0 {
+            modes.push(PbhMode { eigenvalue: l.conj(), ..mode });
+        }
+    }
+    let passed = modes.iter().all(|m| m.passes);
+    Ok(PbhTest { modes, tol, passed })
+}
+
+/// PBH controllability test at every eigenvalue of `A`; [`PbhTest::failing`] lists the
+/// uncontrollable modes.
+///
+/// # Tolerances
+/// `[A − λI, B]` is rank deficient when `σ_min ≤ tol::PBH_RANK · n · max(1, ‖[A B]‖_F)`.
+///
+/// # Errors
+/// [`crate::SsError::Linalg`] if the eigenvalue or singular value computation fails.
+pub fn controllability(sys: &Ss) -> Result<PbhTest> {
+    pbh(sys.a(), sys.b(), Modes::All)
+}
+
+/// PBH observability test at every eigenvalue of `A` (controllability of the dual `(Aᵀ, Cᵀ)`).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn observability(sys: &Ss) -> Result<PbhTest> {
+    pbh(sys.a().transpose(), sys.c().transpose(), Modes::All)
+}
+
+/// PBH test restricted to the modes that are not stable (`Re λ ≥ −margin`, or `|λ| ≥ 1 − margin`
+/// in discrete time, with the margin of [`crate::analysis::stability_margin`]).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn stabilizability(sys: &Ss) -> Result<PbhTest> {
+    pbh(sys.a(), sys.b(), Modes::Unstable(sys.time()))
+}
+
+/// Detectability: the observability PBH test restricted to the modes that are not stable.
+///
+/// # Errors
+/// As [`controllability`].
+pub fn detectability(sys: &Ss) -> Result<PbhTest> {
+    pbh(sys.a().transpose(), sys.c().transpose(), Modes::Unstable(sys.time()))
+}
+
+/// `true` when every mode is controllable (PBH test; see [`controllability`]).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn is_controllable(sys: &Ss) -> Result<bool> {
+    Ok(controllability(sys)?.passed)
+}
+
+/// `true` when every mode is observable (PBH test; see [`observability`]).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn is_observable(sys: &Ss) -> Result<bool> {
+    Ok(observability(sys)?.passed)
+}
+
+/// `true` when every non-stable mode is controllable (see [`stabilizability`]).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn is_stabilizable(sys: &Ss) -> Result<bool> {
+    Ok(stabilizability(sys)?.passed)
+}
+
+/// `true` when every non-stable mode is observable (see [`detectability`]).
+///
+/// # Errors
+/// As [`controllability`].
+pub fn is_detectable(sys: &Ss) -> Result<bool> {
+    Ok(detectability(sys)?.passed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::mat;
+    use proptest::prelude::*;
+    use testkit::strategies::{random_mat, random_orthogonal, random_stable, rng, with_spectrum};
+
+    #[test]
+    fn kalman_matrices() {
+        let g = Ss::new(mat![[0.0, 1.0], [-2.0, -3.0]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+        assert_eq!(ctrb(&g), mat![[0.0, 1.0], [1.0, -3.0]]);
+        assert_eq!(obsv(&g), mat![[1.0, 0.0], [0.0, 1.0]]);
+    }
+
+    #[test]
+    fn uncontrollable_and_unobservable_modes() {
+        // Mode 2 (unstable) not driven by u; mode −3 not seen by y.
+        let g = Ss::new(
+            mat![[-1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, -3.0]],
+            mat![[1.0], [0.0], [1.0]],
+            mat![[1.0, 1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
+        let c = controllability(&g).unwrap();
+        assert!(!c.passed);
+        let f = c.failing();
+        assert!(f.len() == 1 && (f[0].re - 2.0).abs() < 1e-12);
+        assert!(!is_stabilizable(&g).unwrap());
+        let o = observability(&g).unwrap();
+        let f = o.failing();
+        assert!(f.len() == 1 && (f[0].re + 3.0).abs() < 1e-12);
+        // The unobservable mode is stable: detectable.
+        assert!(is_detectable(&g).unwrap());
+        assert!(!is_observable(&g).unwrap());
+    }
+
+    #[test]
+    fn hidden_complex_pair_in_rotated_basis() {
+        // An uncontrollable oscillatory pair ±2j, hidden by an orthogonal change of basis.
+        let mut r = rng(7);
+        let a0 = mat![[-1.0, 0.0, 0.0], [0.0, 0.0, 2.0], [0.0, -2.0, 0.0]];
+        let b0 = mat![[1.0], [0.0], [0.0]];
+        let q = random_orthogonal(&mut r, 3);
+        let a = q.transpose() * &a0 * &q;
+        let b = q.transpose() * &b0;
+        let g = Ss::new(a, b, random_mat(&mut r, 1, 3), mat![[0.0]]).unwrap();
+        let c = controllability(&g).unwrap();
+        let f = c.failing();
+        assert_eq!(f.len(), 2);
+        assert!(f.iter().all(|z| z.re.abs() < 1e-10 && (z.im.abs() - 2.0).abs() < 1e-10));
+        assert!(!is_stabilizable(&g).unwrap()); // marginal modes count as not stable
+        let gd = Ss::new_discrete(mat![[0.5, 0.0], [0.0, 0.9]], mat![[1.0], [0.0]], mat![[1.0, 1.0]], mat![[0.0]], 0.1).unwrap();
+        assert!(!is_controllable(&gd).unwrap() && is_stabilizable(&gd).unwrap());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        /// A stable controllable part plus an unstable part that u does not reach, in a random
+        /// orthogonal basis: exactly the unstable modes fail, and only they.
+        #[test]
+        fn hidden_unstable_block(seed in any::<u64>(), n1 in 1usize..5, m in 1usize..3) {
+            let mut r = rng(seed);
+            let real = [0.5, 1.5];
+            let a2 = with_spectrum(&mut r, &real, &[]);
+            let a1 = random_stable(&mut r, n1);
+            let n = n1 + 2;
+            let mut a0 = Mat::<f64>::zeros(n, n);
+            a0.submatrix_mut(0, 0, n1, n1).copy_from(&a1);
+            a0.submatrix_mut(n1, n1, 2, 2).copy_from(&a2);
+            let c12 = random_mat(&mut r, n1, 2);
+            a0.submatrix_mut(0, n1, n1, 2).copy_from(&c12);
+            let mut b0 = Mat::<f64>::zeros(n, m);
+            b0.submatrix_mut(0, 0, n1, m).copy_from(&random_mat(&mut r, n1, m));
+            let q = random_orthogonal(&mut r, n);
+            let g = Ss::new(q.transpose() * &a0 * &q, q.transpose() * &b0, random_mat(&mut r, 1, n), Mat::zeros(1, m)).unwrap();
+            let mut f: Vec<f64> = controllability(&g).unwrap().failing().iter().map(|z| z.re).collect();
+            f.sort_by(f64::total_cmp);
+            prop_assert_eq!(f.len(), 2);
+            prop_assert!((f[0] - 0.5).abs() < 1e-8 && (f[1] - 1.5).abs() < 1e-8);
+            let s = stabilizability(&g).unwrap();
+            prop_assert_eq!(s.modes.len(), 2);
+            prop_assert!(!s.passed);
+            prop_assert_eq!(ctrb(&g).ncols(), n * m);
+        }
+    }
+}

@@ -1,0 +1,1 @@
+let x = zebra + 1

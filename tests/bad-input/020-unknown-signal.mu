@@ -1,0 +1,5 @@
+let G = tf(1, s + 1)
+interconnect P {
+  input r, u
+  output y = r - G * v
+}

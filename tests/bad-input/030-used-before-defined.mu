@@ -1,0 +1,2 @@
+let H = G * 2
+let G = tf(1, s + 1)

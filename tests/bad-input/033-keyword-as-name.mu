@@ -1,0 +1,1 @@
+let plant = 3

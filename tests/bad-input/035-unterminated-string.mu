@@ -1,0 +1,1 @@
+let M = load("big.csv)

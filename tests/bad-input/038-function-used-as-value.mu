@@ -1,0 +1,1 @@
+let I = eye

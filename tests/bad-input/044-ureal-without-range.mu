@@ -1,0 +1,1 @@
+param a = ureal(nominal: 2)

@@ -1,0 +1,1 @@
+let A = load("plant.mat")

@@ -1,0 +1,5 @@
+interconnect P {
+  input r
+  output y = r
+  r = 2 * r
+}

@@ -1,0 +1,4 @@
+interconnect P {
+  input r, r
+  output y = r
+}

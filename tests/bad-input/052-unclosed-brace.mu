@@ -1,0 +1,4 @@
+interconnect P {
+  input r
+  output y = r
+let x = 1

@@ -1,0 +1,2 @@
+let n = 3
+let K = hinfsyn(n, nmeas: 1, ncon: 1)

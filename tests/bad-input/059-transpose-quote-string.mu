@@ -1,0 +1,1 @@
+let p = load('big.csv')
