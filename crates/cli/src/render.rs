@@ -82,14 +82,8 @@ pub fn render(file: &str, src: &str, lines: &LineIndex, d: &Diagnostic, color: b
         prev = Some(*line);
         let text = lines.line_text(src, *line);
         let shown: String = text.chars().map(|c| if c == '\t' { ' ' } else { c }).collect();
-        let _ = writeln!(
-            out,
-            "{}{:>width$} |{} {}",
-            st.gutter,
-            line + 1,
-            st.reset,
-            shown.trim_end()
-        );
+        let _ =
+            writeln!(out, "{}{:>width$} |{} {}", st.gutter, line + 1, st.reset, shown.trim_end());
         marks.sort_by_key(|m| (m.span.start, !m.primary));
         let line_span = lines.line_span(src, *line);
         let line_chars = text.chars().count();
@@ -131,12 +125,8 @@ pub fn render_all(file: &str, src: &str, diags: &[Diagnostic], color: bool) -> S
     let warnings = diags.len() - errors;
     if !diags.is_empty() {
         let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
-        let _ = writeln!(
-            out,
-            "{file}: {}, {}",
-            plural(errors, "error"),
-            plural(warnings, "warning")
-        );
+        let _ =
+            writeln!(out, "{file}: {}, {}", plural(errors, "error"), plural(warnings, "warning"));
     }
     out
 }
@@ -170,7 +160,10 @@ t.mu: 1 error, 0 warnings
         let a = dsl::analyze(src);
         let text = render_all("t.mu", src, &a.diagnostics, false);
         assert!(text.starts_with("t.mu:1:11: error: unclosed `(`"), "{text}");
-        assert!(text.contains("1 | let x = (1\n  |         - opened here\n  |           ^\n"), "{text}");
+        assert!(
+            text.contains("1 | let x = (1\n  |         - opened here\n  |           ^\n"),
+            "{text}"
+        );
     }
 
     #[test]

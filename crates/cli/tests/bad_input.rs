@@ -34,13 +34,22 @@ fn bad_inputs_match_expected() {
             fs::write(&exp_path, &got).expect("write expected");
             continue;
         }
-        assert!(got.contains("error"), "{}: a bad input must produce an error:\n{got}", mu.display());
+        assert!(
+            got.contains("error"),
+            "{}: a bad input must produce an error:\n{got}",
+            mu.display()
+        );
         let expected = fs::read_to_string(&exp_path).unwrap_or_default();
         if got != expected {
             failures.push(format!("--- {}\n{expected}+++ got\n{got}", exp_path.display()));
         }
     }
-    assert!(failures.is_empty(), "{} golden mismatches (UPDATE_EXPECT=1 to accept):\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} golden mismatches (UPDATE_EXPECT=1 to accept):\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! 1. [`syntax`]: [`parse`] turns source text into a [`Parse`] — an [`ast::File`] with a
 //!    [`Span`] on every node, plus every syntax error found (the parser recovers at line
 //!    boundaries instead of stopping at the first error).
-//! 2. [`check`]: [`check()`] resolves names, checks binding kinds, call signatures, matrix
+//! 2. [`mod@check`]: [`check()`] resolves names, checks binding kinds, call signatures, matrix
 //!    literal shapes, interconnect signals and simple static types, and lowers the file to a
 //!    [`check::Program`] (bindings with kinds, types and spans).
 //!

@@ -2,6 +2,21 @@
 //! Cholesky-factor form), and the algebraic Riccati equations CARE/DARE by ordered Schur forms
 //! of Hamiltonian matrices and symplectic/extended pencils.
 //!
+//! * [`sylvester`] — `AX + XB = C` (Bartels–Stewart).
+//! * [`lyap`], [`dlyap`] — `AX + XAᵀ + Q = 0`, `AXAᵀ − X + Q = 0` (Bartels–Stewart,
+//!   Barraud/Kitagawa); [`lyap_cholesky`], [`dlyap_cholesky`] — the Cholesky factor of the
+//!   solution for `Q = BBᵀ` without forming it (Hammarling).
+//! * [`care`] — `AᵀX + XA − (XB+S)R⁻¹(BᵀX+Sᵀ) + Q = 0` by the Hamiltonian Schur method
+//!   (Laub) or the extended pencil (Van Dooren, SLICOT `SB02OD`), with Newton–Kleinman
+//!   refinement; [`care_hamiltonian`] — `AᵀX + XA + XGX + Q = 0` for any symmetric `G`
+//!   (H∞); [`dare`] — the discrete equation on the extended symplectic pencil.
+//! * [`lqr`], [`dlqr`] — regulator gains; [`gram_c`], [`gram_o`], [`dgram_c`], [`dgram_o`]
+//!   and their `_cholesky` factors — Gramians of stable pairs.
+//!
+//! Every solver returns a struct with the solution and its diagnostics (relative residual,
+//! condition or separation estimate, closed-loop poles). Errors are [`RiccatiError`];
+//! tolerances are in [`tol`].
+//!
 //! Architecture invariant: `riccati` knows matrices, not systems (no `Ss` here).
 
 mod care;

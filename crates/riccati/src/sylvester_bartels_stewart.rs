@@ -250,7 +250,12 @@ pub fn sylvester(
             residual = rn;
         }
     }
-    Ok(SylvesterSolution { x, residual, sep, near_singular: near_singular || sep <= EPS })
+    Ok(SylvesterSolution {
+        x,
+        residual,
+        sep,
+        near_singular: near_singular || sep <= EPS * (check::frob(a) + check::frob(b)),
+    })
 }
 
 #[cfg(test)]

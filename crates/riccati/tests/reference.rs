@@ -27,12 +27,6 @@ fn rel_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
     testkit::frob((a - b).as_ref()) / testkit::frob(b.as_ref()).max(f64::MIN_POSITIVE)
 }
 
-/// faer 0.24.4's real QZ (used by `linalg::qz::generalized_schur`) panics with an integer
-/// overflow (`gevd/qz_real/mod.rs:2287`, in its aggressive-early-deflation path) on the
-/// compressed pencils of order 2n ≥ 128 here (carex16 n = 64, carex18 n = 100, random
-/// n = 100, 200). Reported to the lead; those cases run with the Schur method only until
-/// `linalg` works around it.
-const PENCIL_MAX_N: usize = 64;
 
 /// `x ≤ bound`, false for NaN.
 fn within(x: f64, bound: f64) -> bool {
@@ -51,9 +45,6 @@ fn run_care(method: CareMethod) -> Vec<String> {
         let (a, b, q, r) = (mat(&case["A"]), mat(&case["B"]), mat(&case["Q"]), mat(&case["R"]));
         let x_ref = mat(&case["X"]);
         let n = a.nrows();
-        if method == CareMethod::ExtendedPencil && n >= PENCIL_MAX_N {
-            continue;
-        }
         let p = CareProblem { a: a.as_ref(), b: b.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
         let opts = CareOptions { method, ..CareOptions::default() };
         match care(&p, &opts) {

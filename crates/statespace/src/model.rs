@@ -33,7 +33,10 @@ impl Time {
             {
                 Ok(self)
             }
-            _ => Err(SsError::TimeDomainMismatch { left: self.to_string(), right: other.to_string() }),
+            _ => Err(SsError::TimeDomainMismatch {
+                left: self.to_string(),
+                right: other.to_string(),
+            }),
         }
     }
 
@@ -96,20 +99,26 @@ impl Ss {
     /// # Errors
     /// As [`Ss::new`] and [`Ss::new_discrete`].
     pub fn with_time(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, time: Time) -> Result<Ss> {
-        if let Time::Discrete { ts } = time {
-            if !(ts.is_finite() && ts > 0.0) {
-                return Err(SsError::BadSampleTime(ts));
-            }
+        if let Time::Discrete { ts } = time
+            && !(ts.is_finite() && ts > 0.0)
+        {
+            return Err(SsError::BadSampleTime(ts));
         }
         let n = a.nrows();
         if a.ncols() != n {
-            return Err(SsError::Dimension(format!("A must be square but is {}", shape(a.as_ref()))));
+            return Err(SsError::Dimension(format!(
+                "A must be square but is {}",
+                shape(a.as_ref())
+            )));
         }
         if b.nrows() != n {
             return Err(SsError::Dimension(format!("B has {} rows but A is {n}×{n}", b.nrows())));
         }
         if c.ncols() != n {
-            return Err(SsError::Dimension(format!("C has {} columns but A is {n}×{n}", c.ncols())));
+            return Err(SsError::Dimension(format!(
+                "C has {} columns but A is {n}×{n}",
+                c.ncols()
+            )));
         }
         if d.nrows() != c.nrows() || d.ncols() != b.ncols() {
             return Err(SsError::Dimension(format!(
@@ -147,7 +156,10 @@ impl Ss {
     ///
     /// # Errors
     /// [`SsError::Dimension`] when the number of names is not the number of inputs.
-    pub fn with_input_names<S: Into<String>>(mut self, names: impl IntoIterator<Item = S>) -> Result<Ss> {
+    pub fn with_input_names<S: Into<String>>(
+        mut self,
+        names: impl IntoIterator<Item = S>,
+    ) -> Result<Ss> {
         let names: Vec<String> = names.into_iter().map(Into::into).collect();
         if names.len() != self.ninputs() {
             return Err(SsError::Dimension(format!(
@@ -164,7 +176,10 @@ impl Ss {
     ///
     /// # Errors
     /// [`SsError::Dimension`] when the number of names is not the number of outputs.
-    pub fn with_output_names<S: Into<String>>(mut self, names: impl IntoIterator<Item = S>) -> Result<Ss> {
+    pub fn with_output_names<S: Into<String>>(
+        mut self,
+        names: impl IntoIterator<Item = S>,
+    ) -> Result<Ss> {
         let names: Vec<String> = names.into_iter().map(Into::into).collect();
         if names.len() != self.noutputs() {
             return Err(SsError::Dimension(format!(
@@ -182,10 +197,10 @@ impl Ss {
     /// # Errors
     /// [`SsError::BadSampleTime`] for a bad discrete sample time.
     pub fn with_time_domain(mut self, time: Time) -> Result<Ss> {
-        if let Time::Discrete { ts } = time {
-            if !(ts.is_finite() && ts > 0.0) {
-                return Err(SsError::BadSampleTime(ts));
-            }
+        if let Time::Discrete { ts } = time
+            && !(ts.is_finite() && ts > 0.0)
+        {
+            return Err(SsError::BadSampleTime(ts));
         }
         self.time = time;
         Ok(self)

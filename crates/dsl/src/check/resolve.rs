@@ -43,12 +43,14 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 /// The closest candidate to `name` within `max(1, len/3)` edits (ties: alphabetical first);
-/// a case-insensitive match always qualifies.
+/// a case-insensitive match always qualifies. One-letter names only get case-insensitive
+/// matches: any other one-letter name is one edit away, which suggests nothing useful.
 pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(1);
+    let len = name.chars().count();
+    let limit = if len < 2 { 0 } else { (len / 3).max(1) };
     candidates
         .into_iter()
         .filter(|c| *c != name)
@@ -438,5 +440,7 @@ mod tests {
         assert_eq!(did_you_mean("wp", ["Wp", "Wu"]), Some("Wp"));
         assert_eq!(did_you_mean("zzz", ["G", "H"]), None);
         assert_eq!(did_you_mean("G", ["G"]), None);
+        assert_eq!(did_you_mean("v", ["G", "u"]), None);
+        assert_eq!(did_you_mean("g", ["G", "u"]), Some("G"));
     }
 }

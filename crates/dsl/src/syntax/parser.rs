@@ -1,8 +1,8 @@
 //! Recursive-descent parser for `.mu` with statement-level error recovery.
 //!
-//! Tokens come from the nom-based [`lexer`](super::lexer); expressions are parsed by precedence
+//! Tokens come from the nom-based lexer (`syntax/lexer.rs`); expressions are parsed by precedence
 //! climbing (`+ -` < `* /` < unary `- +` < `^` < postfix `'`/call), the classic layering of
-//! Wirth, *Compiler Construction* (1996), ch. 5. Recovery follows rust-analyzer's "(T, Vec<Error>)"
+//! Wirth, *Compiler Construction* (1996), ch. 5. Recovery follows rust-analyzer's `(T, Vec<Error>)`
 //! shape: the first syntax error of a statement is reported, the rest of that line is skipped,
 //! and parsing resumes at the next line, so every broken statement of a file is reported.
 //!

@@ -125,7 +125,14 @@ pub fn complex_generalized_schur(
 
     let par = Par::Seq;
     let hess_params = <gen_hessenberg::GeneralizedHessenbergParams as Auto<c64>>::auto();
-    let qz_params = <GeneralizedSchurParams as Auto<c64>>::auto();
+    // faer 0.24.4's blocked QZ (aggressive early deflation, used from order
+    // `blocking_threshold` up) panics with a subtraction overflow in its deflation window
+    // on pencils of order ≥ 128 (e.g. CARE extended pencils for n ≥ 64). The unblocked
+    // double-shift sweep is correct at every order, so it is used throughout.
+    let qz_params = GeneralizedSchurParams {
+        blocking_threshold: usize::MAX,
+        ..<GeneralizedSchurParams as Auto<c64>>::auto()
+    };
     let req = gen_hessenberg::generalized_hessenberg_scratch::<c64>(n, hess_params)
         .or(qz_cplx::hessenberg_to_qz_scratch::<c64>(n, par, qz_params));
     let mut mem = MemBuffer::new(req);

@@ -589,3 +589,22 @@ fn complex_swap_exchanges_eigenvalues() {
         assert!((e[j + 1] - e0[j]).norm() <= 1e-9 * (1.0 + e0[j].norm()));
     }
 }
+
+#[test]
+fn reorder_large_random_pencil_discrete_selection() {
+    let mut r = rng(14);
+    let n = 40;
+    let a = random_mat(&mut r, n, n);
+    let b = random_mat(&mut r, n, n);
+    let mut g = generalized_schur(a.as_ref(), b.as_ref()).unwrap();
+    let want = g.eigenvalues().iter().filter(|e| finite_stable_discrete(**e)).count();
+    let before = lambdas(&g);
+    let k = reorder_generalized_schur(&mut g, finite_stable_discrete).unwrap();
+    assert_eq!(k, want);
+    assert!(k > 0 && k < n, "want a mixed selection, got {k}");
+    check_form(&g, a.as_ref(), b.as_ref());
+    for (i, e) in g.eigenvalues().iter().enumerate() {
+        assert_eq!(finite_stable_discrete(*e), i < k);
+    }
+    assert_same_spectrum(&lambdas(&g), &before, 1e-8);
+}

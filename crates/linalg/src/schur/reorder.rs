@@ -141,7 +141,20 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
         }
     }
     let smlnum = tol::schur_underflow_floor(t.nrows());
-    let thresh = (tol::SCHUR_SWAP_THRESHOLD * dnorm).max(smlnum);
+    // Work on D/‖D‖_max: Q̃ does not depend on the scaling, and the Sylvester solution can
+    // then not overflow (it is bounded by 1/smlnum).
+    if dnorm > 0.0 {
+        for row in d.iter_mut().take(m) {
+            for v in row.iter_mut().take(m) {
+                *v /= dnorm;
+            }
+        }
+    }
+    let thresh = if dnorm > 0.0 {
+        tol::SCHUR_SWAP_THRESHOLD.max(smlnum / dnorm)
+    } else {
+        tol::SCHUR_SWAP_THRESHOLD
+    };
 
     let x = solve_small_sylvester(&d, n1, n2, smlnum);
 
@@ -196,10 +209,10 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
     let mut weak = 0.0f64;
     for r in n2..m {
         for c in 0..n2 {
-            weak = weak.max(dp[r][c].abs());
+            weak = nan_max(weak, dp[r][c].abs());
         }
     }
-    if weak > thresh {
+    if !(weak <= thresh) {
         return Err(LinalgError::SwapRejected { index: j });
     }
     // Strong test: Q̃·D''·Q̃ᵀ must reproduce D, with D'' = D' without that block.
@@ -213,13 +226,18 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
     let mut strong = 0.0f64;
     for r in 0..m {
         for c in 0..m {
-            strong = strong.max((back[r][c] - d[r][c]).abs());
+            strong = nan_max(strong, (back[r][c] - d[r][c]).abs());
         }
     }
-    if strong > thresh {
+    if !(strong <= thresh) {
         return Err(LinalgError::SwapRejected { index: j });
     }
     Ok(q)
+}
+
+/// `max` that propagates NaN (so that a NaN in the tests rejects the swap).
+fn nan_max(acc: f64, x: f64) -> f64 {
+    if acc.is_nan() || x.is_nan() { f64::NAN } else { acc.max(x) }
 }
 
 /// `op(a)·op(b)` for the leading m×m parts (`op` = transpose when the flag is set).
@@ -534,45 +552,56 @@ mod tests {
             Err(e) => panic!("unexpected error {e}"),
         }
     }
-}
-#[cfg(test)]
-mod scratch_probe {
-    use super::*;
-    use rand::Rng;
+
+    /// Random adjacent blocks with close eigenvalues (separation 1e-16..1e-2), strongly
+    /// non-normal 2×2 blocks and large coupling: every accepted swap must be backward stable,
+    /// every rejected one must leave `T` and `Z` untouched, and the stability test must
+    /// actually reject some of these ill-conditioned swaps (Bai & Demmel 1993, §5).
     #[test]
-    fn probe() {
-        let mut out = String::new();
-        let mut r = testkit::strategies::rng(5);
+    fn ill_conditioned_swaps_are_accurate_or_rejected() {
+        use rand::Rng;
+        let mut r = rng(5);
         let mut rejected = 0;
-        let mut worst = 0.0f64;
-        for trial in 0..20000 {
+        for trial in 0..3000 {
             let n1 = if trial % 3 == 0 { 1 } else { 2 };
             let n2 = if trial % 3 == 1 { 1 } else { 2 };
             let n = n1 + n2;
+            let sep: f64 = 10f64.powf(r.random_range(-16.0..-2.0));
+            let coupling: f64 = 10f64.powf(r.random_range(-3.0..12.0));
             let mut t = Mat::<f64>::zeros(n, n);
-            let d: f64 = 10f64.powf(r.random_range(-12.0..0.0));
-            let c: f64 = 10f64.powf(r.random_range(-2.0..10.0));
-            let fill = |t: &mut Mat<f64>, k: usize, sz: usize, re: f64, r: &mut rand::rngs::StdRng| {
-                if sz == 1 { t[(k, k)] = re; } else {
-                    let b: f64 = 10f64.powf(r.random_range(-3.0..3.0));
+            for (k, size, re) in [(0, n1, 1.0), (n1, n2, 1.0 + sep)] {
+                t[(k, k)] = re;
+                if size == 2 {
+                    let b: f64 = 10f64.powf(r.random_range(-8.0..8.0));
                     let w: f64 = r.random_range(0.1..2.0);
-                    t[(k, k)] = re; t[(k+1, k+1)] = re; t[(k, k+1)] = b * w; t[(k+1, k)] = -w / b;
-                }
-            };
-            fill(&mut t, 0, n1, 1.0, &mut r);
-            fill(&mut t, n1, n2, 1.0 + d, &mut r);
-            for i in 0..n1 { for j in n1..n { t[(i, j)] = c * r.random_range(-1.0..1.0); } }
-            let a = t.clone();
-            let mut z = Mat::<f64>::identity(n, n);
-            match swap_adjacent_blocks(&mut t, &mut z, 0) {
-                Err(_) => rejected += 1,
-                Ok(()) => {
-                    let res = (&z * &t * z.transpose() - &a).norm_l2() / a.norm_l2();
-                    worst = worst.max(res);
+                    t[(k + 1, k + 1)] = re;
+                    t[(k, k + 1)] = b * w;
+                    t[(k + 1, k)] = -w / b;
                 }
             }
+            for i in 0..n1 {
+                for j in n1..n {
+                    t[(i, j)] = coupling * r.random_range(-1.0..1.0);
+                }
+            }
+            let a = t.clone();
+            let mut s = RealSchur { t, z: Mat::identity(n, n) };
+            match swap_adjacent_blocks(&mut s.t, &mut s.z, 0) {
+                Err(LinalgError::SwapRejected { index: 0 }) => {
+                    rejected += 1;
+                    assert_eq!(s.t, a);
+                    assert_eq!(s.z, Mat::<f64>::identity(n, n));
+                }
+                Ok(()) => {
+                    check_real_schur(a.as_ref(), &s, 1e-12);
+                    assert_eq!(
+                        block_size_at(&s.t, 0),
+                        if n2 == 2 && s.t[(1, 0)] != 0.0 { 2 } else { 1 }
+                    );
+                }
+                Err(e) => panic!("unexpected error {e}"),
+            }
         }
-        out += &format!("rejected {rejected} / 20000, worst accepted backward error {worst:e}\n");
-        panic!("{out}");
+        assert!(rejected > 0, "no swap was rejected");
     }
 }

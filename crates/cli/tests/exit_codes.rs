@@ -1,0 +1,57 @@
+//! The `dkit` binary's exit codes: 0 clean, 1 errors (or jobs not run), 2 usage.
+
+use std::path::Path;
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn dkit(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dkit"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run dkit");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn check_clean_file_exits_0() {
+    let (code, out, err) = dkit(&["check", "dsl-examples/joint_mixsyn.mu"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("ok (11 bindings, 5 jobs)"), "{out}");
+    assert_eq!(err, "");
+}
+
+#[test]
+fn check_bad_file_exits_1_with_plain_diagnostics() {
+    let (code, _, err) = dkit(&["check", "tests/bad-input/025-ss-b-rows.mu"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("tests/bad-input/025-ss-b-rows.mu:2:15: error: B has 3 rows but A is 2×2"),
+        "{err}"
+    );
+    assert!(!err.contains('\x1b'), "no colour when stderr is not a terminal");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(dkit(&["check"]).0, 2);
+    assert_eq!(dkit(&["frobnicate"]).0, 2);
+    assert_eq!(dkit(&["check", "does/not/exist.mu"]).0, 2);
+    assert_eq!(dkit(&["--help"]).0, 0);
+}
+
+#[test]
+fn run_says_execution_is_not_available() {
+    let (code, out, err) = dkit(&["run", "dsl-examples/primitives.mu", "--json"]);
+    assert_eq!(code, 1);
+    assert_eq!(out, "", "no fake report on stdout");
+    assert!(err.contains("job execution is not available yet"), "{err}");
+    assert!(err.contains("n (hinfnorm)"), "{err}");
+}
