@@ -23,6 +23,51 @@ pub enum DscaleError {
         /// Columns the structure needs (Σ row counts of the Δ blocks).
         need_cols: usize,
     },
+    /// An input contains NaN or ±∞.
+    #[error("{what} contains a non-finite entry at ({row}, {col})")]
+    NonFinite {
+        /// Which argument.
+        what: &'static str,
+        /// Row of the first offending entry.
+        row: usize,
+        /// Column of the first offending entry.
+        col: usize,
+    },
+    /// A dense decomposition (SVD, eigendecomposition) failed to converge.
+    #[error("{what} did not converge")]
+    Decomposition {
+        /// Which decomposition.
+        what: &'static str,
+    },
+    /// Scaling blocks that do not match the block structure.
+    #[error("scaling block {index} is {rows}×{cols} but block {index} of the structure ({block}) needs {need}×{need}")]
+    ScalingMismatch {
+        /// Position of the block (from 0).
+        index: usize,
+        /// Rows of the given scaling block.
+        rows: usize,
+        /// Columns of the given scaling block.
+        cols: usize,
+        /// Order the structure requires.
+        need: usize,
+        /// The block of the structure, in words.
+        block: String,
+    },
+    /// The number of scaling blocks differs from the number of blocks of the structure.
+    #[error("{got} scaling blocks given for a structure of {need} blocks")]
+    ScalingCount {
+        /// Blocks given.
+        got: usize,
+        /// Blocks in the structure.
+        need: usize,
+    },
+    /// The conic solver rejected the SDP it was given (sizes or settings); this is a bug of
+    /// the LMI builder, reported rather than panicking.
+    #[error("SDP set-up rejected by clarabel: {detail}")]
+    SdpSetup {
+        /// Clarabel's message.
+        detail: String,
+    },
     /// A linear-algebra kernel failed.
     #[error(transparent)]
     Linalg(#[from] linalg::LinalgError),

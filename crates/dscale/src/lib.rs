@@ -2,11 +2,34 @@
 //!
 //! * [`structure`] — the block structure of Δ (repeated real scalars, repeated complex
 //!   scalars, full complex blocks), used by every crate that talks about μ.
+//! * [`scalings`] — D and G scalings and the certificate [`certify`] that turns them into a
+//!   guaranteed upper bound.
+//! * [`upper_osborne`] — the fast complex upper bound [`upper_bound_fast`]: Osborne
+//!   balancing, then quasi-Newton descent on σ̄(D M D⁻¹).
+//! * [`upper_lmi`] — the exact LMI bounds [`upper_bound_lmi`] (D for complex structures,
+//!   D–G of [`upper_mixed`] with real blocks), SDPs solved with clarabel on the BLAS/LAPACK
+//!   symbols of `lapack-faer`.
+//! * [`tol`] — every tolerance of the crate.
 //!
 //! Architecture invariant: `dscale` is the only crate that depends on clarabel.
 
+pub mod bound;
 pub mod error;
+mod hermitian;
+mod lmi;
+pub mod scalings;
 pub mod structure;
+pub mod tol;
+pub mod upper_lmi;
+pub mod upper_mixed;
+pub mod upper_osborne;
 
+// The BLAS/LAPACK symbols clarabel's SDP path links against.
+use lapack_faer as _;
+
+pub use bound::{SdpFailure, SolverStatus, UpperBound, UpperMethod};
 pub use error::DscaleError;
+pub use scalings::{GScalings, Scalings, certify};
 pub use structure::{Block, BlockStructure};
+pub use upper_lmi::{LmiOptions, upper_bound_lmi};
+pub use upper_osborne::{FastOptions, upper_bound_fast};

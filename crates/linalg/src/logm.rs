@@ -30,8 +30,8 @@ use faer::{Mat, MatRef};
 use crate::cond::norm1;
 use crate::error::{LinalgError, check_finite, check_square};
 use crate::tol::{
-    EPS, GAUSS_LEGENDRE_NEWTON, LOGM_MAX_SQUARE_ROOTS, LOGM_NEGATIVE_AXIS, LOGM_SCALING_OFF, LOGM_SQRT_MAX_ITER,
-    LOGM_SQRT_TOL, LOGM_THETA,
+    EPS, GAUSS_LEGENDRE_NEWTON, LOGM_MAX_SQUARE_ROOTS, LOGM_NEGATIVE_AXIS, LOGM_SCALING_OFF,
+    LOGM_SQRT_MAX_ITER, LOGM_SQRT_TOL, LOGM_THETA,
 };
 
 /// The principal logarithm and how it was computed.
@@ -95,11 +95,21 @@ pub fn logm(a: MatRef<'_, f64>) -> Result<Logm, LinalgError> {
     check_finite("logm: A", a)?;
     let n = a.nrows();
     if n == 0 {
-        return Ok(Logm { value: Mat::zeros(0, 0), square_roots: 0, pade_degree: 0, sqrt_iterations: 0, residual: 0.0 });
+        return Ok(Logm {
+            value: Mat::zeros(0, 0),
+            square_roots: 0,
+            pade_degree: 0,
+            sqrt_iterations: 0,
+            residual: 0.0,
+        });
     }
-    let eig = a.eigenvalues().map_err(|_| LinalgError::NoConvergence { what: "logm: eigenvalues", iterations: 0 })?;
+    let eig = a
+        .eigenvalues()
+        .map_err(|_| LinalgError::NoConvergence { what: "logm: eigenvalues", iterations: 0 })?;
     let scale = a.norm_l2() * EPS;
-    if let Some(l) = eig.iter().find(|l| l.re <= 0.0 && l.im.abs() <= LOGM_NEGATIVE_AXIS * l.norm().max(scale)) {
+    if let Some(l) =
+        eig.iter().find(|l| l.re <= 0.0 && l.im.abs() <= LOGM_NEGATIVE_AXIS * l.norm().max(scale))
+    {
         return Err(LinalgError::NegativeRealEigenvalue { what: "logm", re: l.re, im: l.im });
     }
     let theta_max = LOGM_THETA[LOGM_THETA.len() - 1].1;
@@ -108,7 +118,10 @@ pub fn logm(a: MatRef<'_, f64>) -> Result<Logm, LinalgError> {
     let mut iters = 0usize;
     while dist_to_identity(y.as_ref()) > theta_max {
         if k >= LOGM_MAX_SQUARE_ROOTS {
-            return Err(LinalgError::NoConvergence { what: "logm: repeated square roots", iterations: k as usize });
+            return Err(LinalgError::NoConvergence {
+                what: "logm: repeated square roots",
+                iterations: k as usize,
+            });
         }
         let (r, it) = sqrtm_denman_beavers(y.as_ref())?;
         y = r;
@@ -123,7 +136,10 @@ pub fn logm(a: MatRef<'_, f64>) -> Result<Logm, LinalgError> {
     let (mut value, m) = if dist == 0.0 {
         (Mat::zeros(n, n), 0)
     } else {
-        let m = LOGM_THETA.iter().find(|(_, t)| *t >= dist).map_or(LOGM_THETA[LOGM_THETA.len() - 1].0, |(m, _)| *m);
+        let m = LOGM_THETA
+            .iter()
+            .find(|(_, t)| *t >= dist)
+            .map_or(LOGM_THETA[LOGM_THETA.len() - 1].0, |(m, _)| *m);
         (pade_log1p(x.as_ref(), m as usize), m)
     };
     let two_k = 2f64.powi(k as i32);
@@ -190,7 +206,10 @@ fn sqrtm_denman_beavers(a: MatRef<'_, f64>) -> Result<(Mat<f64>, usize), LinalgE
         }
         prev = d;
     }
-    Err(LinalgError::NoConvergence { what: "logm: Denman–Beavers square root", iterations: LOGM_SQRT_MAX_ITER })
+    Err(LinalgError::NoConvergence {
+        what: "logm: Denman–Beavers square root",
+        iterations: LOGM_SQRT_MAX_ITER,
+    })
 }
 
 /// `r_m(X) = Σ_j w_j (I + x_j X)⁻¹ X`, the `[m/m]` Padé approximant of `log(I + X)` in partial
@@ -257,9 +276,21 @@ mod tests {
     #[test]
     fn theta_table_meets_the_kenney_laub_bound() {
         for &(m, t) in &LOGM_THETA {
-            let r: f64 = gauss_legendre_01(m as usize).iter().map(|&(x, w)| w * (-t) / (1.0 - x * t)).sum();
+            let r: f64 =
+                gauss_legendre_01(m as usize).iter().map(|&(x, w)| w * (-t) / (1.0 - x * t)).sum();
             let err = (r - (-t).ln_1p()).abs();
-            assert!(err <= 4.0 * EPS * t, "m = {m}: error {err:e} at θ = {t}");
+            // θ_m is where the bound reaches the unit roundoff u = ε/2; allow rounding of
+            // the f64 evaluation itself (a few ulps of |log(1 − θ)| ≤ 1.3).
+            assert!(err <= 4.0 * EPS, "m = {m}: error {err:e} at θ = {t}");
+            // And the table is not loose: at 1.5·θ_m the bound is clearly above u.
+            let t2 = 1.5 * t;
+            if t2 < 0.9 {
+                let r2: f64 = gauss_legendre_01(m as usize)
+                    .iter()
+                    .map(|&(x, w)| w * (-t2) / (1.0 - x * t2))
+                    .sum();
+                assert!((r2 - (-t2).ln_1p()).abs() > EPS, "m = {m}: θ_m too small");
+            }
         }
         // Weights sum to 1 and integrate x² exactly.
         let g = gauss_legendre_01(7);
@@ -271,13 +302,26 @@ mod tests {
     fn known_logarithms() {
         // Diagonal.
         let l = logm(mat![[2.0, 0.0], [0.0, 0.5]].as_ref()).unwrap();
-        assert_mat_close(l.value.as_ref(), mat![[2f64.ln(), 0.0], [0.0, 0.5f64.ln()]].as_ref(), 1e-14, 0.0);
+        assert_mat_close(
+            l.value.as_ref(),
+            mat![[2f64.ln(), 0.0], [0.0, 0.5f64.ln()]].as_ref(),
+            1e-14,
+            0.0,
+        );
         // Jordan block: log [[λ, 1], [0, λ]] = [[ln λ, 1/λ], [0, ln λ]].
         let l = logm(mat![[3.0, 1.0], [0.0, 3.0]].as_ref()).unwrap();
-        assert_mat_close(l.value.as_ref(), mat![[3f64.ln(), 1.0 / 3.0], [0.0, 3f64.ln()]].as_ref(), 1e-14, 0.0);
+        assert_mat_close(
+            l.value.as_ref(),
+            mat![[3f64.ln(), 1.0 / 3.0], [0.0, 3f64.ln()]].as_ref(),
+            1e-14,
+            0.0,
+        );
         assert!(l.residual < 1e-14);
         // Identity and empty.
-        assert_eq!(logm(Mat::<f64>::identity(3, 3).as_ref()).unwrap().value, Mat::<f64>::zeros(3, 3));
+        assert_eq!(
+            logm(Mat::<f64>::identity(3, 3).as_ref()).unwrap().value,
+            Mat::<f64>::zeros(3, 3)
+        );
         assert_eq!(logm(Mat::<f64>::zeros(0, 0).as_ref()).unwrap().value.nrows(), 0);
     }
 
@@ -285,8 +329,14 @@ mod tests {
     fn bad_input() {
         assert!(matches!(logm(mat![[1.0, 2.0]].as_ref()), Err(LinalgError::NotSquare { .. })));
         assert!(matches!(logm(mat![[f64::NAN]].as_ref()), Err(LinalgError::NonFinite { .. })));
-        assert!(matches!(logm(mat![[-1.0, 0.0], [0.0, 1.0]].as_ref()), Err(LinalgError::NegativeRealEigenvalue { .. })));
-        assert!(matches!(logm(mat![[0.0, 1.0], [0.0, 0.0]].as_ref()), Err(LinalgError::NegativeRealEigenvalue { .. })));
+        assert!(matches!(
+            logm(mat![[-1.0, 0.0], [0.0, 1.0]].as_ref()),
+            Err(LinalgError::NegativeRealEigenvalue { .. })
+        ));
+        assert!(matches!(
+            logm(mat![[0.0, 1.0], [0.0, 0.0]].as_ref()),
+            Err(LinalgError::NegativeRealEigenvalue { .. })
+        ));
     }
 
     proptest! {

@@ -105,7 +105,7 @@ pub const SCHUR_SWAP_THRESHOLD: f64 = 10.0 * EPS;
 pub const SCHUR_SYLVESTER_PIVOT: f64 = EPS;
 
 /// `logm`: `[m/m]` Padé degrees and the thresholds `θ_m` such that
-/// `‖r_m(X) − log(I+X)‖ ≤ u·‖X‖`-level accuracy holds for `‖X‖ ≤ θ_m` (the Kenney–Laub bound
+/// `‖r_m(X) − log(I+X)‖ ≤ u = ε/2` whenever `‖X‖ ≤ θ_m` (the Kenney–Laub bound
 /// `|r_m(−θ) − log(1−θ)|`; Higham, *Functions of Matrices*, 2008, Table 11.1). Checked by a
 /// unit test in `logm.rs`.
 pub const LOGM_THETA: [(u32, f64); 16] = [

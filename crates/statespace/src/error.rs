@@ -86,6 +86,9 @@ pub enum SsError {
     /// A linear-algebra kernel failed.
     #[error(transparent)]
     Linalg(#[from] LinalgError),
+    /// A matrix-equation solver (Lyapunov/Gramian, Riccati) failed.
+    #[error(transparent)]
+    Riccati(#[from] riccati::RiccatiError),
 }
 
 /// Result alias of the crate.

@@ -171,7 +171,9 @@ impl HessenbergRealization {
 /// Householder reduction `A = Q H Qᵀ` via faer; `Q` is `None` when it is the identity (n ≤ 2).
 fn hessenberg(a: faer::MatRef<'_, f64>) -> (Mat<f64>, Option<Mat<f64>>) {
     use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-    use faer::linalg::{evd::hessenberg as hb, householder, qr::no_pivoting::factor::recommended_block_size};
+    use faer::linalg::{
+        evd::hessenberg as hb, householder, qr::no_pivoting::factor::recommended_block_size,
+    };
     let n = a.nrows();
     if n <= 2 {
         return (a.to_owned(), None);
@@ -180,12 +182,22 @@ fn hessenberg(a: faer::MatRef<'_, f64>) -> (Mat<f64>, Option<Mat<f64>>) {
     let bs = recommended_block_size::<f64>(n - 1, n - 1);
     let req = StackReq::any_of(&[
         hb::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default()),
-        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n),
+        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(
+            n - 1,
+            bs,
+            n,
+        ),
     ]);
     let mut buf = MemBuffer::new(req);
     let mut h = a.to_owned();
     let mut hh = Mat::<f64>::zeros(bs, n - 1);
-    hb::hessenberg_in_place(h.as_mut(), hh.as_mut(), par, MemStack::new(&mut buf), Default::default());
+    hb::hessenberg_in_place(
+        h.as_mut(),
+        hh.as_mut(),
+        par,
+        MemStack::new(&mut buf),
+        Default::default(),
+    );
     let mut q = Mat::<f64>::identity(n, n);
     householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
         h.submatrix(1, 0, n - 1, n - 1),
@@ -242,13 +254,17 @@ fn point_name(time: Time, w: f64) -> String {
 /// ```
 pub fn freqresp(sys: &Ss, omega: &[f64]) -> Result<FreqResponse> {
     if let Some((k, w)) = omega.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-        return Err(SsError::InvalidArgument(format!("frequency {k} of the grid is not finite: {w}")));
+        return Err(SsError::InvalidArgument(format!(
+            "frequency {k} of the grid is not finite: {w}"
+        )));
     }
     let hr = HessenbergRealization::new(sys)?;
     let mut values = Vec::with_capacity(omega.len());
     let mut min_rel = 1.0_f64;
     for &w in omega {
-        let e = hr.eval(point(sys.time(), w)).ok_or_else(|| SsError::PoleAt { point: point_name(sys.time(), w) })?;
+        let e = hr
+            .eval(point(sys.time(), w))
+            .ok_or_else(|| SsError::PoleAt { point: point_name(sys.time(), w) })?;
         min_rel = min_rel.min(e.rel_pivot);
         values.push(e.value);
     }
@@ -280,9 +296,9 @@ pub fn sigma(sys: &Ss, omega: &[f64]) -> Result<Vec<Vec<f64>>> {
             if p == 0 || m == 0 {
                 return Ok(Vec::new());
             }
-            let mut s = g
-                .singular_values()
-                .map_err(|_| SsError::from(LinalgError::NoConvergence { what: "SVD (sigma)", iterations: 0 }))?;
+            let mut s = g.singular_values().map_err(|_| {
+                SsError::from(LinalgError::NoConvergence { what: "SVD (sigma)", iterations: 0 })
+            })?;
             s.sort_by(|a, b| b.total_cmp(a));
             Ok(s)
         })
@@ -312,7 +328,9 @@ pub fn logspace(a: f64, b: f64, n: usize) -> Vec<f64> {
 /// [`poles`](crate::analysis::poles()) and [`zeros`](crate::analysis::zeros()).
 pub fn frequency_grid(sys: &Ss, points_per_decade: usize) -> Result<Vec<f64>> {
     if points_per_decade == 0 {
-        return Err(SsError::InvalidArgument("frequency grid needs at least one point per decade".into()));
+        return Err(SsError::InvalidArgument(
+            "frequency grid needs at least one point per decade".into(),
+        ));
     }
     let to_cont = |z: c64| -> c64 {
         match sys.time() {
@@ -322,8 +340,10 @@ pub fn frequency_grid(sys: &Ss, points_per_decade: usize) -> Result<Vec<f64>> {
     };
     let p: Vec<c64> = poles(sys)?.into_iter().map(to_cont).collect();
     let z: Vec<c64> = zeros(sys)?.into_iter().map(to_cont).collect();
-    let mags: Vec<f64> = p.iter().chain(z.iter()).map(|x| x.norm()).filter(|x| x.is_finite() && *x > 0.0).collect();
-    let (mut lo, mut hi) = mags.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), &x| (l.min(x), h.max(x)));
+    let mags: Vec<f64> =
+        p.iter().chain(z.iter()).map(|x| x.norm()).filter(|x| x.is_finite() && *x > 0.0).collect();
+    let (mut lo, mut hi) =
+        mags.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), &x| (l.min(x), h.max(x)));
     if mags.is_empty() {
         (lo, hi) = (1.0, 1.0);
     }
@@ -365,7 +385,9 @@ mod tests {
     /// Dense reference: C (sI − A)⁻¹ B + D with a complex LU.
     fn dense(sys: &Ss, s: c64) -> Mat<c64> {
         let n = sys.nstates();
-        let cx = |m: faer::MatRef<'_, f64>| Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+        let cx = |m: faer::MatRef<'_, f64>| {
+            Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+        };
         let mut si_a = -cx(sys.a());
         for i in 0..n {
             si_a[(i, i)] += s;
@@ -388,7 +410,13 @@ mod tests {
     fn second_order_magnitude() {
         // G(s) = wn²/(s² + 2ζ wn s + wn²) at ω = wn: |G| = 1/(2ζ), phase −90°.
         let (z, wn) = (0.1, 3.0);
-        let g = Ss::new(mat![[0.0, 1.0], [-wn * wn, -2.0 * z * wn]], mat![[0.0], [1.0]], mat![[wn * wn, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-wn * wn, -2.0 * z * wn]],
+            mat![[0.0], [1.0]],
+            mat![[wn * wn, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         let r = freqresp(&g, &[wn]).unwrap();
         let v = r.values[0][(0, 0)];
         assert!((v.norm() - 1.0 / (2.0 * z)).abs() < 1e-12 && v.re.abs() < 1e-12 && v.im < 0.0);
@@ -402,7 +430,13 @@ mod tests {
         assert!((r.values[0][(0, 0)].re - 2.0).abs() < 1e-14);
         assert!((r.values[1][(0, 0)].re + 1.0 / 1.5).abs() < 1e-14);
         // Undamped oscillator: pole at ω = 2.
-        let g = Ss::new(mat![[0.0, 1.0, 0.0], [-4.0, 0.0, 0.0], [1.0, 0.0, -1.0]], mat![[0.0], [1.0], [0.0]], mat![[0.0, 0.0, 1.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0, 0.0], [-4.0, 0.0, 0.0], [1.0, 0.0, -1.0]],
+            mat![[0.0], [1.0], [0.0]],
+            mat![[0.0, 0.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         match freqresp(&g, &[1.0, 2.0]) {
             Err(SsError::PoleAt { point }) => assert!(point.contains("ω = 2"), "{point}"),
             other => panic!("expected PoleAt, got {other:?}"),
@@ -413,15 +447,28 @@ mod tests {
 
     #[test]
     fn sigma_and_grids() {
-        let g = Ss::new(mat![[-1.0, 0.0], [0.0, -10.0]], mat![[1.0, 0.0], [0.0, 10.0]], mat![[1.0, 0.0], [0.0, 1.0]], mat![[0.0, 0.0], [0.0, 0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[-1.0, 0.0], [0.0, -10.0]],
+            mat![[1.0, 0.0], [0.0, 10.0]],
+            mat![[1.0, 0.0], [0.0, 1.0]],
+            mat![[0.0, 0.0], [0.0, 0.0]],
+        )
+        .unwrap();
         let s = sigma(&g, &[0.0]).unwrap();
         assert!((s[0][0] - 1.0).abs() < 1e-14 && (s[0][1] - 1.0).abs() < 1e-14);
         let s = sigma(&g, &[10.0]).unwrap();
-        assert!((s[0][0] - 1.0 / 2f64.sqrt()).abs() < 1e-14 && (s[0][1] - 1.0 / 101f64.sqrt()).abs() < 1e-14);
+        assert!(
+            (s[0][0] - 1.0 / 2f64.sqrt()).abs() < 1e-14
+                && (s[0][1] - 1.0 / 101f64.sqrt()).abs() < 1e-14
+        );
         let l = logspace(-1.0, 2.0, 4);
         assert!(l.iter().zip([0.1, 1.0, 10.0, 100.0]).all(|(a, b)| (a - b).abs() < 1e-12 * b));
         let grid = frequency_grid(&g, 10).unwrap();
-        assert!(grid[0] <= 0.1 && *grid.last().unwrap() >= 100.0 && grid.windows(2).all(|w| w[0] < w[1]));
+        assert!(
+            grid[0] <= 0.1
+                && *grid.last().unwrap() >= 100.0
+                && grid.windows(2).all(|w| w[0] < w[1])
+        );
         assert!(grid.contains(&1.0) && grid.contains(&10.0));
         let gd = Ss::new_discrete(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
         let grid = frequency_grid(&gd, 10).unwrap();

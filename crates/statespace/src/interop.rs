@@ -33,7 +33,13 @@ fn from_na(m: &DMatrix<f64>) -> Mat<f64> {
 
 impl From<&Ss> for NalgebraSs {
     fn from(sys: &Ss) -> NalgebraSs {
-        NalgebraSs { a: to_na(sys.a()), b: to_na(sys.b()), c: to_na(sys.c()), d: to_na(sys.d()), time: sys.time() }
+        NalgebraSs {
+            a: to_na(sys.a()),
+            b: to_na(sys.b()),
+            c: to_na(sys.c()),
+            d: to_na(sys.d()),
+            time: sys.time(),
+        }
     }
 }
 
@@ -66,7 +72,13 @@ pub fn to_nalgebra(sys: &Ss) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatr
 ///
 /// # Errors
 /// As [`Ss::with_time`].
-pub fn from_nalgebra(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>, time: Time) -> Result<Ss> {
+pub fn from_nalgebra(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    time: Time,
+) -> Result<Ss> {
     Ss::with_time(from_na(a), from_na(b), from_na(c), from_na(d), time)
 }
 
@@ -78,8 +90,14 @@ mod tests {
     #[test]
     fn round_trip() {
         let mut r = rng(5);
-        let g = Ss::new_discrete(random_mat(&mut r, 3, 3), random_mat(&mut r, 3, 2), random_mat(&mut r, 4, 3), random_mat(&mut r, 4, 2), 0.2)
-            .unwrap();
+        let g = Ss::new_discrete(
+            random_mat(&mut r, 3, 3),
+            random_mat(&mut r, 3, 2),
+            random_mat(&mut r, 4, 3),
+            random_mat(&mut r, 4, 2),
+            0.2,
+        )
+        .unwrap();
         let n = NalgebraSs::from(&g);
         assert_eq!((n.b.nrows(), n.b.ncols()), (3, 2));
         assert_eq!(n.c[(3, 1)], g.c()[(3, 1)]);

@@ -20,6 +20,7 @@ pub mod freq;
 pub mod interconnect;
 pub mod minreal;
 pub mod model;
+pub mod norm;
 pub mod poly;
 pub mod tf;
 pub mod time;

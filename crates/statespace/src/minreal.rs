@@ -328,7 +328,14 @@ pub(crate) mod tests {
     /// A system with `extra_unc` uncontrollable and `extra_unobs` unobservable modes added to
     /// a random minimal-in-general-position part of order `n`, hidden by an orthogonal change
     /// of basis.
-    pub(crate) fn padded(seed: u64, n: usize, m: usize, p: usize, extra_unc: usize, extra_unobs: usize) -> Ss {
+    pub(crate) fn padded(
+        seed: u64,
+        n: usize,
+        m: usize,
+        p: usize,
+        extra_unc: usize,
+        extra_unobs: usize,
+    ) -> Ss {
         let mut g = rng(seed);
         let nt = n + extra_unc + extra_unobs;
         let a0 = random_stable(&mut g, nt);

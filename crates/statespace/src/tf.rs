@@ -42,12 +42,10 @@ pub struct TfMinreal {
 }
 
 fn check_time(time: Time) -> Result<()> {
-    if let Time::Discrete { ts } = time {
-        if !(ts.is_finite() && ts > 0.0) {
-            return Err(SsError::BadSampleTime(ts));
-        }
+    match time {
+        Time::Discrete { ts } if !(ts.is_finite() && ts > 0.0) => Err(SsError::BadSampleTime(ts)),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// `a/b + sign·c/d` without cancellation; a shared denominator is kept as is.
@@ -202,6 +200,22 @@ impl Tf {
         })
     }
 
+    /// A transfer matrix from its parts (used by conversions that know `m` even when `p = 0`).
+    pub(crate) fn from_parts(
+        entries: Vec<Vec<(Poly, Poly)>>,
+        ninputs: usize,
+        time: Time,
+        inputs: Vec<String>,
+        outputs: Vec<String>,
+    ) -> Result<Tf> {
+        let mut t = Tf::with_time(entries, time)?;
+        if t.noutputs() == 0 {
+            t.ninputs = ninputs;
+            t.inputs = default_names("u", ninputs);
+        }
+        t.with_input_names(inputs)?.with_output_names(outputs)
+    }
+
     /// A single-input single-output transfer function `num / den`.
     ///
     /// # Errors
@@ -223,7 +237,6 @@ impl Tf {
     /// [`SsError::InvalidArgument`] when the zeros or the poles are not closed under complex
     /// conjugation (within [`CONJUGATE_PAIR`](crate::tol::CONJUGATE_PAIR)) or the gain is not
     /// finite.
-    #[doc(alias = "zpk")]
     pub fn zpk(zeros: &[c64], poles: &[c64], gain: f64) -> Result<Tf> {
         if !gain.is_finite() {
             return Err(SsError::InvalidArgument(format!("zpk gain must be finite, got {gain}")));

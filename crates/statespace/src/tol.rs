@@ -92,3 +92,45 @@ pub const DISCRETE_GRID_MATCH: f64 = 1e-6;
 /// Reason: LU with pivoting solves with a relative error of about `k·ε/rcond`, so at the
 /// threshold the closed-loop matrices would keep at most one correct digit.
 pub const SINGULAR_RCOND_FACTOR: f64 = 10.0;
+
+/// `ss_to_tf` drops leading numerator coefficients below
+/// `SS2TF_COEFF · r · max_k |[∏(s + |λᵢ|)]_k| / t`: the numerator is a difference of two
+/// characteristic polynomials of order `r` built from eigenvalues `λᵢ`, whose coefficients
+/// carry absolute errors of about `r·ε` times those of `∏(s + |λᵢ|)`, divided by the scaling
+/// `t` of the rank-one update (see `convert`). 100·ε covers the eigenvalue errors of
+/// well-conditioned spectra.
+pub const SS2TF_COEFF: f64 = 100.0 * EPS;
+
+// ---- system norms (norm/) ----
+
+/// Default relative tolerance of `hinfnorm` (used when the caller passes `0.0`): the iteration
+/// stops when the Hamiltonian at `γ = (1 + 2·HINF_REL_TOL)·γ_lb` has no imaginary eigenvalue, so
+/// the returned lower bound is within `2·HINF_REL_TOL` (relative) of the true norm. `1e-10` is
+/// the default of slycot's `ab13dd` wrapper; with quadratic convergence it costs at most one
+/// iteration more than MATLAB's `1e-2`, and stays well above the `O(√ε)` level at which the
+/// double imaginary eigenvalues at the peak are resolvable.
+pub const HINF_REL_TOL: f64 = 1e-10;
+
+/// Imaginary-axis test of the H∞ Hamiltonian `H(γ)`: an eigenvalue counts as purely imaginary
+/// when `|Re λ| ≤ HINF_IMAG_AXIS · ‖H(γ)‖_F`, with `HINF_IMAG_AXIS = √ε = 2⁻²⁶`.
+/// Reason: when `γ` is just below a peak, the two imaginary eigenvalues `j(ω_p ± δ)` are
+/// nearly double and the QR algorithm moves them off the axis by up to `O(√(ε‖H‖·δ))`–`O(√ε‖H‖)`,
+/// far more than the `2n·ε·‖H‖` of a simple eigenvalue (a `2n·ε` band was observed to miss
+/// the peak of `ζ = 10⁻⁴` by 1.3·10⁻⁹ relative). A wide band is safe in the Bruinsma–Steinbuch
+/// iteration: a false positive only adds test frequencies (every `σ̄` evaluated is a true lower
+/// bound), and the iteration stops when no test frequency raises the lower bound. Eigenvalues
+/// of lightly damped modes (`|Re λ| ≈ ζω`) are outside the band unless `ζω < √ε‖H‖`.
+pub const HINF_IMAG_AXIS: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Iteration limit of the Bruinsma–Steinbuch H∞ iteration (SLICOT `AB13DD` uses 30). The
+/// iteration converges quadratically, typically in 2–5 steps; the limit only guards against
+/// pathological rounding.
+pub const HINF_MAX_ITERATIONS: usize = 30;
+
+/// `tf_to_ss` treats two monic denominators of one column as the same polynomial when their
+/// coefficients differ by at most `DEN_MATCH · max(1, ‖d‖∞)`. Denominators that agree only up
+/// to rounding (e.g. those `ss_to_tf` computes for the entries of one column from different
+/// minimal realizations) then share states instead of creating near-cancelling pole pairs
+/// that the minimal realization could only remove approximately. 10⁴·ε ≈ 2·10⁻¹² is far above
+/// the rounding of eigenvalue-based coefficients and far below any deliberate difference.
+pub const DEN_MATCH: f64 = 1.0e4 * EPS;

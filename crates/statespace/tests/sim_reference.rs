@@ -14,7 +14,12 @@ fn check(name: &str, what: &str, got: &Mat<f64>, want: &Mat<f64>, rel: f64) {
         let scale = (0..want.ncols()).map(|k| want[(i, k)].abs()).fold(1.0, f64::max);
         for k in 0..want.ncols() {
             let d = (got[(k, i)] - want[(i, k)]).abs();
-            assert!(d <= rel * scale, "{name} {what}: output {i} sample {k}: {} vs {} (|diff| {d:e})", got[(k, i)], want[(i, k)]);
+            assert!(
+                d <= rel * scale,
+                "{name} {what}: output {i} sample {k}: {} vs {} (|diff| {d:e})",
+                got[(k, i)],
+                want[(i, k)]
+            );
         }
     }
 }
@@ -26,7 +31,8 @@ fn step_and_forced_responses_match_exact_solutions() {
     assert!(!cases.is_empty());
     for case in cases {
         let name = case["name"].as_str().unwrap_or("?");
-        let g = Ss::new(mat(&case["A"]), mat(&case["B"]), mat(&case["C"]), mat(&case["D"])).expect("model");
+        let g = Ss::new(mat(&case["A"]), mat(&case["B"]), mat(&case["C"]), mat(&case["D"]))
+            .expect("model");
         let t = vec(&case["T"]);
         let steps = step(&g, Some(&t)).expect("step");
         for s in case["step"].as_array().expect("step list") {

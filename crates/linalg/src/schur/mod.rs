@@ -10,8 +10,11 @@
 //! * [`complex_schur`] — $A = Z T Z^H$ with `Z` unitary and `T` upper triangular, by the
 //!   single-shift complex QR algorithm (LAPACK `zlahqr`), and [`reorder_complex_schur`] by
 //!   Givens swaps of adjacent diagonal entries (LAPACK `ztrexc`/`ztrsen`).
-//! * [`real_schur_qz`] — the alternative route through faer's real QZ of the pencil `(A, I)`,
-//!   kept for comparison (see its documentation for the measured trade-off).
+//! * Route choice: the QZ algorithm on `(A, I)` through faer's `gevd::qz_real` was measured
+//!   against the Francis QR (test-only `via_qz` module, `timing_francis_vs_qz`, release
+//!   build): Francis 1.0 / 4.2 / 28 ms for n = 50 / 100 / 200 with backward error ≤ 9e-15,
+//!   QZ 1.1 / 6000+ / 44 ms with backward error up to 1.5e-11 (faer's QZ stalls for
+//!   n ≈ 75–100), so [`real_schur`] uses Francis QR.
 //! * Selectors for the common cases: [`stable_continuous`], [`stable_discrete`],
 //!   [`unstable_continuous`], [`unstable_discrete`].
 //!
@@ -23,11 +26,11 @@ mod francis;
 mod hessenberg;
 mod reorder;
 mod standardize;
+#[cfg(test)]
 mod via_qz;
 
 pub use complex::{ComplexSchur, complex_schur, reorder_complex_schur, swap_adjacent_complex};
 pub use reorder::{reorder_real_schur, swap_adjacent_blocks};
-pub use via_qz::real_schur_qz;
 
 use crate::LinalgError;
 use crate::error::{check_finite, check_square};

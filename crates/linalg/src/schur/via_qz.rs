@@ -8,8 +8,13 @@
 //! vectors of `A`; `T = ZᵀAZ` is formed explicitly, its negligible below-block part is
 //! dropped and its 2×2 blocks are standardised as in [`super::real_schur`].
 //!
-//! This route is kept as an alternative to the Francis QR of [`super::real_schur`] for
-//! comparison; see [`real_schur_qz`].
+//! Test-only: this route is kept to measure it against the Francis QR of
+//! [`super::real_schur`] (see the `timing_francis_vs_qz` test). It is not public because
+//! faer 0.24.4's QZ is pathologically slow and loses accuracy on `(A, I)` for n ≈ 75–100
+//! (seconds instead of milliseconds, backward error ~1e-11; with overflow checks on it
+//! panics on an integer underflow in its aggressive early deflation), and because
+//! `qz_real::hessenberg_to_qz_scratch` under-reports its workspace for some sizes (n = 90
+//! panics inside faer); the workspace here is therefore taken from `gevd_scratch`.
 
 use super::francis::standardize_block;
 use super::{RealSchur, hessenberg::hessenberg_with_q};
@@ -35,7 +40,7 @@ use faer::{Auto, Col, Mat, MatRef, Par};
 /// # Numerical aspects
 /// Backward stable like [`super::real_schur`]: the dropped subdiagonal part of `ZᵀAZ` is of
 /// order `ε‖A‖`.
-pub fn real_schur_qz(a: MatRef<'_, f64>) -> Result<RealSchur, LinalgError> {
+pub(crate) fn real_schur_qz(a: MatRef<'_, f64>) -> Result<RealSchur, LinalgError> {
     check_square("A", a)?;
     check_finite("A", a)?;
     let n = a.nrows();
@@ -51,7 +56,15 @@ pub fn real_schur_qz(a: MatRef<'_, f64>) -> Result<RealSchur, LinalgError> {
     let mut beta = Col::<f64>::zeros(n);
     let par = Par::Seq;
     let params = <GeneralizedSchurParams as Auto<f64>>::auto();
-    let mut mem = MemBuffer::new(qz_real::hessenberg_to_qz_scratch::<f64>(n, par, params));
+    let req = faer::linalg::gevd::gevd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::Yes,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    )
+    .or(qz_real::hessenberg_to_qz_scratch::<f64>(n, par, params));
+    let mut mem = MemBuffer::new(req);
     qz_real::hessenberg_to_qz(
         h.as_mut(),
         b.as_mut(),
@@ -115,6 +128,10 @@ mod tests {
 
     /// Timing and accuracy of Francis QR ([`real_schur`]) against QZ on `(A, I)`. Run with
     /// `cargo test -p linalg --release timing_francis_vs_qz -- --ignored --nocapture`.
+    /// Only in release: with overflow checks on (the test profile), faer 0.24.4's QZ
+    /// aggressive early deflation panics with "attempt to subtract with overflow"
+    /// (`gevd/qz_real/mod.rs:2287`, `ihi - kwbot`) for n = 100; in release the wrapped value
+    /// is what makes QZ stall for n ≈ 75–100.
     #[test]
     #[ignore = "timing measurement"]
     // A measurement to be read by a person: printing is its purpose.

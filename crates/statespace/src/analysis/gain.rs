@@ -42,7 +42,9 @@ pub fn dc_gain(sys: &Ss) -> Result<DcGain> {
         Time::Continuous => (sys.a().to_owned(), "s = 0"),
         Time::Discrete { .. } => (Mat::<f64>::identity(n, n) - sys.a(), "z = 1"),
     };
-    let sv = m.singular_values().map_err(|_| LinalgError::NoConvergence { what: "SVD (dc gain)", iterations: 0 })?;
+    let sv = m
+        .singular_values()
+        .map_err(|_| LinalgError::NoConvergence { what: "SVD (dc gain)", iterations: 0 })?;
     let (smax, smin) = (sv[0], sv[n - 1]);
     if smin <= tol::SINGULAR * n as f64 * frob(m.as_ref()).max(1.0) {
         return Err(SsError::PoleAt { point: point.to_string() });
@@ -81,7 +83,13 @@ mod tests {
     #[test]
     fn robot_joint_1() {
         // The paper's joint 1: G(s) = 1.2/(s² + 10 s + 1/16), DC gain 1.2·16 = 19.2.
-        let g = Ss::new(mat![[0.0, 1.0], [-1.0 / 16.0, -10.0]], mat![[0.0], [1.0]], mat![[1.2, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-1.0 / 16.0, -10.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.2, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         let k = dc_gain(&g).unwrap();
         assert!((k.gain[(0, 0)] - 19.2).abs() < 1e-12 * 19.2);
         assert!(k.rcond > 0.0 && k.rcond < 1.0);
@@ -98,7 +106,13 @@ mod tests {
 
     #[test]
     fn integrator_is_an_error() {
-        let g = Ss::new(mat![[0.0, 1.0], [0.0, -1.0]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [0.0, -1.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert!(matches!(dcgain(&g), Err(SsError::PoleAt { point }) if point == "s = 0"));
         let g = Ss::new_discrete(mat![[1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 1.0).unwrap();
         assert!(matches!(dcgain(&g), Err(SsError::PoleAt { point }) if point == "z = 1"));

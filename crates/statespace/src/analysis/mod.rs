@@ -15,7 +15,7 @@ pub mod zeros;
 pub use gain::{DcGain, dc_gain, dcgain};
 pub use poles::{StabilityMargin, is_stable, poles, stability_margin};
 pub use structure::{
-    PbhMode, PbhTest, controllability, ctrb, detectability, is_controllable, is_detectable, is_observable,
-    is_stabilizable, obsv, observability, stabilizability,
+    PbhMode, PbhTest, controllability, ctrb, detectability, is_controllable, is_detectable,
+    is_observable, is_stabilizable, observability, obsv, stabilizability,
 };
 pub use zeros::{Zeros, transmission_zeros, zeros};

@@ -123,7 +123,8 @@ mod tests {
         let a = with_spectrum(&mut r, &[-1.0, -3.0], &[(-0.5, 2.0)]);
         let mut p = poles(&sys(a)).unwrap();
         p.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-        let want = [c64::new(-3.0, 0.0), c64::new(-1.0, 0.0), c64::new(-0.5, -2.0), c64::new(-0.5, 2.0)];
+        let want =
+            [c64::new(-3.0, 0.0), c64::new(-1.0, 0.0), c64::new(-0.5, -2.0), c64::new(-0.5, 2.0)];
         for (a, b) in p.iter().zip(want.iter()) {
             assert!((a - b).norm() < 1e-10, "{a} vs {b}");
         }
@@ -140,7 +141,9 @@ mod tests {
         // Integrator: marginal, not stable.
         assert!(!is_stable(&sys(mat![[0.0]])).unwrap());
         // Discrete: |λ| = 0.9 stable, 1.0 not.
-        let d = |x: f64| Ss::new_discrete(mat![[x]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
+        let d = |x: f64| {
+            Ss::new_discrete(mat![[x]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap()
+        };
         assert!(is_stable(&d(0.9)).unwrap());
         assert!(!is_stable(&d(-1.0)).unwrap());
         let m = stability_margin(&d(-0.5)).unwrap();

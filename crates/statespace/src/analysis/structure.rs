@@ -107,7 +107,9 @@ fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, which: Modes) -> Result<PbhTest> 
                 c64::new(b[(i, j - n)], 0.0)
             }
         });
-        let sv = p.singular_values().map_err(|_| LinalgError::NoConvergence { what: "SVD (PBH test)", iterations: 0 })?;
+        let sv = p
+            .singular_values()
+            .map_err(|_| LinalgError::NoConvergence { what: "SVD (PBH test)", iterations: 0 })?;
         let sigma_min = sv.iter().copied().fold(f64::INFINITY, f64::min);
         let mode = PbhMode { eigenvalue: l, sigma_min, passes: sigma_min > tol };
         modes.push(mode);
@@ -197,7 +199,13 @@ mod tests {
 
     #[test]
     fn kalman_matrices() {
-        let g = Ss::new(mat![[0.0, 1.0], [-2.0, -3.0]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-2.0, -3.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert_eq!(ctrb(&g), mat![[0.0, 1.0], [1.0, -3.0]]);
         assert_eq!(obsv(&g), mat![[1.0, 0.0], [0.0, 1.0]]);
     }
@@ -240,7 +248,14 @@ mod tests {
         assert_eq!(f.len(), 2);
         assert!(f.iter().all(|z| z.re.abs() < 1e-10 && (z.im.abs() - 2.0).abs() < 1e-10));
         assert!(!is_stabilizable(&g).unwrap()); // marginal modes count as not stable
-        let gd = Ss::new_discrete(mat![[0.5, 0.0], [0.0, 0.9]], mat![[1.0], [0.0]], mat![[1.0, 1.0]], mat![[0.0]], 0.1).unwrap();
+        let gd = Ss::new_discrete(
+            mat![[0.5, 0.0], [0.0, 0.9]],
+            mat![[1.0], [0.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+            0.1,
+        )
+        .unwrap();
         assert!(!is_controllable(&gd).unwrap() && is_stabilizable(&gd).unwrap());
     }
 

@@ -53,7 +53,9 @@ fn svd(m: MatRef<'_, f64>, tol: f64) -> Result<Svd> {
     if r == 0 || c == 0 {
         return Ok(Svd { u: Mat::identity(r, r), v: Mat::identity(c, c), rank: 0 });
     }
-    let s = m.svd().map_err(|_| LinalgError::NoConvergence { what: "SVD (zero reduction)", iterations: 0 })?;
+    let s = m
+        .svd()
+        .map_err(|_| LinalgError::NoConvergence { what: "SVD (zero reduction)", iterations: 0 })?;
     let sv = s.S().column_vector();
     let rank = (0..r.min(c)).filter(|&i| sv[i] > tol).count();
     Ok(Svd { u: s.U().to_owned(), v: s.V().to_owned(), rank })
@@ -62,13 +64,19 @@ fn svd(m: MatRef<'_, f64>, tol: f64) -> Result<Svd> {
 /// Columns `[rank..] ++ [..rank]` of an orthogonal factor: null-space directions first.
 fn null_first(q: &Mat<f64>, rank: usize) -> Mat<f64> {
     let k = q.ncols();
-    Mat::from_fn(q.nrows(), k, |i, j| if j < k - rank { q[(i, rank + j)] } else { q[(i, j - (k - rank))] })
+    Mat::from_fn(
+        q.nrows(),
+        k,
+        |i, j| if j < k - rank { q[(i, rank + j)] } else { q[(i, j - (k - rank))] },
+    )
 }
 
 /// Stacks `top` over `bottom` (same column count).
 fn vstack(top: MatRef<'_, f64>, bottom: MatRef<'_, f64>) -> Mat<f64> {
     let r = top.nrows();
-    Mat::from_fn(r + bottom.nrows(), top.ncols(), |i, j| if i < r { top[(i, j)] } else { bottom[(i - r, j)] })
+    Mat::from_fn(r + bottom.nrows(), top.ncols(), |i, j| {
+        if i < r { top[(i, j)] } else { bottom[(i - r, j)] }
+    })
 }
 
 /// Reduced system `(A, B, C, D)` as owned matrices.
@@ -150,7 +158,13 @@ fn generalized_eigenvalues(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Vec
     let n = a.nrows();
     let par = faer::get_global_parallelism();
     let req = StackReq::any_of(&[
-        gevd::gevd_scratch::<c64>(n, ComputeEigenvectors::No, ComputeEigenvectors::No, par, Default::default()),
+        gevd::gevd_scratch::<c64>(
+            n,
+            ComputeEigenvectors::No,
+            ComputeEigenvectors::No,
+            par,
+            Default::default(),
+        ),
         temp_mat_scratch::<c64>(n, 2).array(4),
     ]);
     let mut buf = MemBuffer::new(req);
@@ -191,12 +205,22 @@ pub fn transmission_zeros(sys: &Ss) -> Result<Zeros> {
         (a * a + b * b + c * c + d * d).sqrt()
     };
     let rank_tol = tol::ZEROS_RANK * ((n + p).max(n + m) as f64) * norm;
-    let q = Quad { a: sys.a().to_owned(), b: sys.b().to_owned(), c: sys.c().to_owned(), d: sys.d().to_owned() };
+    let q = Quad {
+        a: sys.a().to_owned(),
+        b: sys.b().to_owned(),
+        c: sys.c().to_owned(),
+        d: sys.d().to_owned(),
+    };
     let q = reduce(q, rank_tol)?;
     let q = reduce(q.dual(), rank_tol)?.dual();
     let (nf, mf) = (q.a.nrows(), q.b.ncols());
     // [C_f D_f] Z = [0, D̃]: null-space directions of [C_f D_f] first.
-    let cd = Mat::from_fn(q.c.nrows(), nf + mf, |i, j| if j < nf { q.c[(i, j)] } else { q.d[(i, j - nf)] });
+    let cd =
+        Mat::from_fn(
+            q.c.nrows(),
+            nf + mf,
+            |i, j| if j < nf { q.c[(i, j)] } else { q.d[(i, j - nf)] },
+        );
     let s = svd(cd.as_ref(), rank_tol)?;
     let normal_rank = s.rank;
     let zmat = null_first(&s.v, s.rank);
@@ -254,7 +278,10 @@ mod tests {
                 .filter(|&i| !used[i])
                 .min_by(|&i, &j| (got[i] - w).norm().total_cmp(&(got[j] - w).norm()))
                 .unwrap();
-            assert!((got[best] - w).norm() <= tol * w.norm().max(1.0), "zero {w} not found in {got:?}");
+            assert!(
+                (got[best] - w).norm() <= tol * w.norm().max(1.0),
+                "zero {w} not found in {got:?}"
+            );
             used[best] = true;
         }
     }
@@ -266,10 +293,22 @@ mod tests {
     #[test]
     fn siso_zero_and_no_zero() {
         // G(s) = (s+2)/((s+1)(s+3)): controllable canonical form.
-        let g = Ss::new(mat![[0.0, 1.0], [-3.0, -4.0]], mat![[0.0], [1.0]], mat![[2.0, 1.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-3.0, -4.0]],
+            mat![[0.0], [1.0]],
+            mat![[2.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert_same_set(&zeros(&g).unwrap(), &re(&[-2.0]), 1e-10);
         // 1/((s+1)(s+2)): no finite zeros.
-        let g = Ss::new(mat![[0.0, 1.0], [-2.0, -3.0]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-2.0, -3.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert!(zeros(&g).unwrap().is_empty());
         // Static gain: no zeros, full normal rank.
         let z = transmission_zeros(&Ss::gain(mat![[2.0, 0.0], [0.0, 3.0]])).unwrap();
@@ -280,7 +319,13 @@ mod tests {
     fn mimo_known_rhp_zero() {
         // Skogestad & Postlethwaite: G(s) = 1/(s+2) [[s−1, 4], [4.5, 2(s−1)]], zero at s = 4
         // (the candidate −2 cancels with the pole). Minimal realization of order 1.
-        let g = Ss::new(mat![[-2.0]], mat![[-3.0, 4.0]], mat![[1.0], [-1.5]], mat![[1.0, 0.0], [0.0, 2.0]]).unwrap();
+        let g = Ss::new(
+            mat![[-2.0]],
+            mat![[-3.0, 4.0]],
+            mat![[1.0], [-1.5]],
+            mat![[1.0, 0.0], [0.0, 2.0]],
+        )
+        .unwrap();
         let z = transmission_zeros(&g).unwrap();
         assert_same_set(&z.zeros, &re(&[4.0]), 1e-10);
         assert_eq!(z.normal_rank, 2);
@@ -299,22 +344,41 @@ mod tests {
     fn non_square_systems() {
         let a = mat![[-2.0, 0.0], [0.0, -3.0]];
         // Tall: both outputs (2s+5)/((s+2)(s+3)) → zero −2.5.
-        let g = Ss::new(a.clone(), mat![[1.0], [1.0]], mat![[1.0, 1.0], [2.0, 2.0]], mat![[0.0], [0.0]]).unwrap();
+        let g = Ss::new(
+            a.clone(),
+            mat![[1.0], [1.0]],
+            mat![[1.0, 1.0], [2.0, 2.0]],
+            mat![[0.0], [0.0]],
+        )
+        .unwrap();
         let z = transmission_zeros(&g).unwrap();
         assert_same_set(&z.zeros, &re(&[-2.5]), 1e-10);
         assert_eq!(z.normal_rank, 1);
         // Tall with D ≠ 0 in the second output: the outputs share no zero.
-        let g = Ss::new(a.clone(), mat![[1.0], [1.0]], mat![[1.0, 1.0], [1.0, 1.0]], mat![[0.0], [1.0]]).unwrap();
+        let g = Ss::new(
+            a.clone(),
+            mat![[1.0], [1.0]],
+            mat![[1.0, 1.0], [1.0, 1.0]],
+            mat![[0.0], [1.0]],
+        )
+        .unwrap();
         assert!(zeros(&g).unwrap().is_empty());
         // Wide (dual of the first): same zero.
-        let g = Ss::new(a, mat![[1.0, 2.0], [1.0, 2.0]], mat![[1.0, 1.0]], mat![[0.0, 0.0]]).unwrap();
+        let g =
+            Ss::new(a, mat![[1.0, 2.0], [1.0, 2.0]], mat![[1.0, 1.0]], mat![[0.0, 0.0]]).unwrap();
         assert_same_set(&zeros(&g).unwrap(), &re(&[-2.5]), 1e-10);
     }
 
     #[test]
     fn uncontrollable_mode_is_a_zero() {
         // Mode −5 is not driven by u: input-decoupling zero.
-        let g = Ss::new(mat![[-1.0, 0.0], [0.0, -5.0]], mat![[1.0], [0.0]], mat![[1.0, 1.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[-1.0, 0.0], [0.0, -5.0]],
+            mat![[1.0], [0.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert_same_set(&zeros(&g).unwrap(), &re(&[-5.0]), 1e-10);
     }
 

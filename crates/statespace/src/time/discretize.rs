@@ -62,7 +62,9 @@ fn is_singular(m: &Mat<f64>) -> Result<bool> {
     if n == 0 {
         return Ok(false);
     }
-    let sv = m.singular_values().map_err(|_| LinalgError::NoConvergence { what: "SVD (c2d/d2c)", iterations: 0 })?;
+    let sv = m
+        .singular_values()
+        .map_err(|_| LinalgError::NoConvergence { what: "SVD (c2d/d2c)", iterations: 0 })?;
     let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
     Ok(smin <= tol::SINGULAR * n as f64 * frob(m.as_ref()).max(1.0))
 }
@@ -89,7 +91,10 @@ fn is_singular(m: &Mat<f64>) -> Result<bool> {
 /// ```
 pub fn c2d(sys: &Ss, ts: f64, method: Discretization) -> Result<Ss> {
     if sys.time().is_discrete() {
-        return Err(SsError::InvalidArgument(format!("c2d needs a continuous-time model, got a {} one", sys.time())));
+        return Err(SsError::InvalidArgument(format!(
+            "c2d needs a continuous-time model, got a {} one",
+            sys.time()
+        )));
     }
     if !(ts.is_finite() && ts > 0.0) {
         return Err(SsError::BadSampleTime(ts));
@@ -149,13 +154,17 @@ pub fn d2c(sys: &Ss, method: Discretization) -> Result<Ss> {
     let ts = match sys.time() {
         Time::Discrete { ts } => ts,
         Time::Continuous => {
-            return Err(SsError::InvalidArgument("d2c needs a discrete-time model, got a continuous-time one".into()));
+            return Err(SsError::InvalidArgument(
+                "d2c needs a discrete-time model, got a continuous-time one".into(),
+            ));
         }
     };
     let (n, m) = (sys.nstates(), sys.ninputs());
     let no_log = |e: LinalgError| match e {
         LinalgError::NegativeRealEigenvalue { re, im, .. } => SsError::NoContinuousEquivalent {
-            reason: format!("A_d has the eigenvalue {re} + {im}i on the closed negative real axis (no real logarithm)"),
+            reason: format!(
+                "A_d has the eigenvalue {re} + {im}i on the closed negative real axis (no real logarithm)"
+            ),
         },
         other => SsError::Linalg(other),
     };
@@ -182,7 +191,9 @@ pub fn d2c(sys: &Ss, method: Discretization) -> Result<Ss> {
             }
             let map = &f.gamma0 + &adm * &f.gamma1;
             if is_singular(&map)? {
-                return Err(SsError::NoContinuousEquivalent { reason: "the first-order-hold input map is singular".into() });
+                return Err(SsError::NoContinuousEquivalent {
+                    reason: "the first-order-hold input map is singular".into(),
+                });
             }
             let b = map.partial_piv_lu().solve(sys.b());
             let d = sys.d() - sys.c() * (&f.gamma1 * &b);
@@ -195,7 +206,9 @@ pub fn d2c(sys: &Ss, method: Discretization) -> Result<Ss> {
                 api[(i, i)] += 1.0;
             }
             if is_singular(&api)? {
-                return Err(SsError::NoContinuousEquivalent { reason: "A_d has an eigenvalue at z = −1 (tustin)".into() });
+                return Err(SsError::NoContinuousEquivalent {
+                    reason: "A_d has an eigenvalue at z = −1 (tustin)".into(),
+                });
             }
             let lu = api.partial_piv_lu();
             let nb = lu.solve(sys.b()); // N B_d
@@ -224,7 +237,13 @@ mod tests {
 
     fn random_sys(seed: u64, n: usize, m: usize, p: usize) -> Ss {
         let mut r = rng(seed);
-        Ss::new(random_stable(&mut r, n), random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m)).unwrap()
+        Ss::new(
+            random_stable(&mut r, n),
+            random_mat(&mut r, n, m),
+            random_mat(&mut r, p, n),
+            random_mat(&mut r, p, m),
+        )
+        .unwrap()
     }
 
     fn close(a: &Ss, b: &Ss, tol: f64) {
@@ -250,12 +269,24 @@ mod tests {
         assert!(matches!(c2d(&g, -1.0, Discretization::Zoh), Err(SsError::BadSampleTime(_))));
         assert!(matches!(d2c(&g, Discretization::Zoh), Err(SsError::InvalidArgument(_))));
         let neg = Ss::new_discrete(mat![[-0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], t).unwrap();
-        assert!(matches!(d2c(&neg, Discretization::Zoh), Err(SsError::NoContinuousEquivalent { .. })));
+        assert!(matches!(
+            d2c(&neg, Discretization::Zoh),
+            Err(SsError::NoContinuousEquivalent { .. })
+        ));
         let m1 = Ss::new_discrete(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]], t).unwrap();
-        assert!(matches!(d2c(&m1, Discretization::Tustin { prewarp: None }), Err(SsError::NoContinuousEquivalent { .. })));
+        assert!(matches!(
+            d2c(&m1, Discretization::Tustin { prewarp: None }),
+            Err(SsError::NoContinuousEquivalent { .. })
+        ));
         let k = Ss::new(mat![[4.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
-        assert!(matches!(c2d(&k, 0.5, Discretization::Tustin { prewarp: None }), Err(SsError::NotInvertible(_))));
-        assert!(matches!(c2d(&g, 0.5, Discretization::Tustin { prewarp: Some(10.0) }), Err(SsError::InvalidArgument(_))));
+        assert!(matches!(
+            c2d(&k, 0.5, Discretization::Tustin { prewarp: None }),
+            Err(SsError::NotInvertible(_))
+        ));
+        assert!(matches!(
+            c2d(&g, 0.5, Discretization::Tustin { prewarp: Some(10.0) }),
+            Err(SsError::InvalidArgument(_))
+        ));
     }
 
     #[test]

@@ -112,7 +112,12 @@ pub fn lsim(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], x0: Option<&[f64]>) -> Resu
 /// * [`SsError::InvalidArgument`] for an empty, non-finite or non-increasing grid, a non-finite
 ///   input, or a discrete model whose grid spacing is not its sample time.
 /// * [`SsError::Linalg`] if a matrix exponential overflows.
-pub fn lsim_with(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], opts: &LsimOptions<'_>) -> Result<TimeResponse> {
+pub fn lsim_with(
+    sys: &Ss,
+    u: MatRef<'_, f64>,
+    t: &[f64],
+    opts: &LsimOptions<'_>,
+) -> Result<TimeResponse> {
     let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
     check_grid(t)?;
     let ns = t.len();
@@ -127,7 +132,10 @@ pub fn lsim_with(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], opts: &LsimOptions<'_>
     let mut x = Mat::<f64>::zeros(n, 1);
     if let Some(x0) = opts.x0 {
         if x0.len() != n {
-            return Err(SsError::Dimension(format!("x0 has {} entries but the model has {n} states", x0.len())));
+            return Err(SsError::Dimension(format!(
+                "x0 has {} entries but the model has {n} states",
+                x0.len()
+            )));
         }
         if x0.iter().any(|v| !v.is_finite()) {
             return Err(SsError::InvalidArgument("x0 has a non-finite entry".into()));
@@ -146,7 +154,10 @@ pub fn lsim_with(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], opts: &LsimOptions<'_>
     store(0, &x);
     match sys.time() {
         Time::Discrete { ts } => {
-            if let Some(k) = t.windows(2).position(|w| ((w[1] - w[0]) - ts).abs() > tol::DISCRETE_GRID_MATCH * ts) {
+            if let Some(k) = t
+                .windows(2)
+                .position(|w| ((w[1] - w[0]) - ts).abs() > tol::DISCRETE_GRID_MATCH * ts)
+            {
                 return Err(SsError::InvalidArgument(format!(
                     "a discrete model with ts = {ts} needs a grid of spacing ts, but t[{}] − t[{k}] = {}",
                     k + 1,
@@ -163,11 +174,12 @@ pub fn lsim_with(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], opts: &LsimOptions<'_>
             let mut last = 0usize;
             for k in 0..ns - 1 {
                 let h = t[k + 1] - t[k];
-                let hit = if cache.get(last).is_some_and(|s| (s.h - h).abs() <= tol::STEP_MATCH * s.h) {
-                    Some(last)
-                } else {
-                    cache.iter().position(|s| (s.h - h).abs() <= tol::STEP_MATCH * s.h)
-                };
+                let hit =
+                    if cache.get(last).is_some_and(|s| (s.h - h).abs() <= tol::STEP_MATCH * s.h) {
+                        Some(last)
+                    } else {
+                        cache.iter().position(|s| (s.h - h).abs() <= tol::STEP_MATCH * s.h)
+                    };
                 let idx = match hit {
                     Some(i) => i,
                     None => {
@@ -183,7 +195,9 @@ pub fn lsim_with(sys: &Ss, u: MatRef<'_, f64>, t: &[f64], opts: &LsimOptions<'_>
                 };
                 last = idx;
                 let s = &cache[idx];
-                x = &s.phi * &x + &s.g0m1 * u.row(k).transpose().as_mat() + &s.g1 * u.row(k + 1).transpose().as_mat();
+                x = &s.phi * &x
+                    + &s.g0m1 * u.row(k).transpose().as_mat()
+                    + &s.g1 * u.row(k + 1).transpose().as_mat();
                 store(k + 1, &x);
             }
         }
@@ -232,7 +246,11 @@ pub fn time_grid(sys: &Ss) -> Result<Vec<f64>> {
     let norm = crate::analysis::poles::frob(sys.a()).max(1.0);
     let eps = tol::STABILITY * norm;
     let slow = cont.iter().filter(|z| z.re < -eps).map(|z| -z.re).fold(f64::INFINITY, f64::min);
-    let mut tf = if slow.is_finite() { tol::SETTLE_DECAY_TIME_CONSTANTS / slow } else { AUTO_DEFAULT_FINAL_TIME };
+    let mut tf = if slow.is_finite() {
+        tol::SETTLE_DECAY_TIME_CONSTANTS / slow
+    } else {
+        AUTO_DEFAULT_FINAL_TIME
+    };
     let fastest_unstable = cont.iter().filter(|z| z.re > eps).map(|z| z.re).fold(0.0, f64::max);
     if fastest_unstable > 0.0 {
         tf = tf.min(AUTO_UNSTABLE_TIME_CONSTANTS / fastest_unstable);
@@ -240,7 +258,11 @@ pub fn time_grid(sys: &Ss) -> Result<Vec<f64>> {
     let fast = cont.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let samples = match ts {
         Some(ts) => ((tf / ts).ceil() as usize).clamp(1, AUTO_MAX_SAMPLES) + 1,
-        None => ((tf * fast * AUTO_SAMPLES_PER_TIME_CONSTANT).ceil() as usize).clamp(AUTO_MIN_SAMPLES, AUTO_MAX_SAMPLES) + 1,
+        None => {
+            ((tf * fast * AUTO_SAMPLES_PER_TIME_CONSTANT).ceil() as usize)
+                .clamp(AUTO_MIN_SAMPLES, AUTO_MAX_SAMPLES)
+                + 1
+        }
     };
     let h = match ts {
         Some(ts) => ts,
@@ -295,7 +317,9 @@ pub fn impulse(sys: &Ss, t: Option<&[f64]>) -> Result<Vec<TimeResponse>> {
                 Ok(r)
             }
             Time::Discrete { ts } => {
-                let u = Mat::<f64>::from_fn(grid.len(), m, |k, c| if k == 0 && c == j { 1.0 / ts } else { 0.0 });
+                let u = Mat::<f64>::from_fn(grid.len(), m, |k, c| {
+                    if k == 0 && c == j { 1.0 / ts } else { 0.0 }
+                });
                 lsim(sys, u.as_ref(), &grid, None)
             }
         })
@@ -321,7 +345,8 @@ mod tests {
         let u = Mat::<f64>::from_fn(t.len(), 1, |k, _| (w * t[k]).sin());
         let r = lsim(&g, u.as_ref(), &t, None).unwrap();
         for (k, &tk) in t.iter().enumerate() {
-            let exact = a / (a * a + w * w) * (a * (w * tk).sin() - w * (w * tk).cos() + w * (-a * tk).exp());
+            let exact = a / (a * a + w * w)
+                * (a * (w * tk).sin() - w * (w * tk).cos() + w * (-a * tk).exp());
             assert!((r.y[(k, 0)] - exact).abs() < 1e-6, "t = {tk}: {} vs {exact}", r.y[(k, 0)]);
         }
         assert_eq!(r.discretizations, 1);
@@ -347,11 +372,23 @@ mod tests {
         let g = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
         let u = Mat::<f64>::zeros(3, 1);
         assert!(matches!(lsim(&g, u.as_ref(), &[0.0, 1.0], None), Err(SsError::Dimension(_))));
-        assert!(matches!(lsim(&g, u.as_ref(), &[0.0, 1.0, 1.0], None), Err(SsError::InvalidArgument(_))));
-        assert!(matches!(lsim(&g, u.as_ref(), &[0.0, 1.0, 2.0], Some(&[1.0, 2.0])), Err(SsError::Dimension(_))));
-        assert!(matches!(lsim(&g, Mat::<f64>::zeros(0, 1).as_ref(), &[], None), Err(SsError::InvalidArgument(_))));
+        assert!(matches!(
+            lsim(&g, u.as_ref(), &[0.0, 1.0, 1.0], None),
+            Err(SsError::InvalidArgument(_))
+        ));
+        assert!(matches!(
+            lsim(&g, u.as_ref(), &[0.0, 1.0, 2.0], Some(&[1.0, 2.0])),
+            Err(SsError::Dimension(_))
+        ));
+        assert!(matches!(
+            lsim(&g, Mat::<f64>::zeros(0, 1).as_ref(), &[], None),
+            Err(SsError::InvalidArgument(_))
+        ));
         let gd = Ss::new_discrete(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
-        assert!(matches!(lsim(&gd, u.as_ref(), &[0.0, 0.1, 0.3], None), Err(SsError::InvalidArgument(_))));
+        assert!(matches!(
+            lsim(&gd, u.as_ref(), &[0.0, 0.1, 0.3], None),
+            Err(SsError::InvalidArgument(_))
+        ));
     }
 
     #[test]
@@ -368,7 +405,13 @@ mod tests {
         let r = &impulse(&g, Some(&[0.0, 0.5, 1.0])).unwrap()[0];
         assert!((r.y[(0, 0)] - 1.0).abs() < 1e-15 && (r.y[(2, 0)] - (-1.0f64).exp()).abs() < 1e-14);
         // Auto grid reaches 7.6 time constants of the slowest pole.
-        let g2 = Ss::new(mat![[-0.5, 0.0], [0.0, -20.0]], mat![[1.0], [1.0]], mat![[1.0, 1.0]], mat![[0.0]]).unwrap();
+        let g2 = Ss::new(
+            mat![[-0.5, 0.0], [0.0, -20.0]],
+            mat![[1.0], [1.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         let t = time_grid(&g2).unwrap();
         assert!((t.last().unwrap() - 7.6 / 0.5).abs() < 1e-9 && t.len() > AUTO_MIN_SAMPLES);
     }

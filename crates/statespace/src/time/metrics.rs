@@ -164,7 +164,8 @@ mod tests {
         // 1 − e^{−t}: rise time ln 9, settling (2 %) ln 50, no overshoot.
         let t = linspace(0.0, 20.0, 200_001);
         let y: Vec<f64> = t.iter().map(|x| 1.0 - (-x).exp()).collect();
-        let s = stepinfo(&t, &y, &StepInfoOptions { final_value: Some(1.0), ..Default::default() }).unwrap();
+        let s = stepinfo(&t, &y, &StepInfoOptions { final_value: Some(1.0), ..Default::default() })
+            .unwrap();
         assert!((s.rise_time - 9f64.ln()).abs() < 1e-6);
         assert!((s.settling_time - 50f64.ln()).abs() < 1e-6);
         assert_eq!(s.overshoot, 0.0);
@@ -175,12 +176,23 @@ mod tests {
     fn second_order_overshoot() {
         // ζ = 0.3: overshoot 100·exp(−πζ/√(1−ζ²)) %, peak time π/(ω_n√(1−ζ²)).
         let (z, wn) = (0.3f64, 2.0);
-        let g = Ss::new(mat![[0.0, 1.0], [-wn * wn, -2.0 * z * wn]], mat![[0.0], [wn * wn]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-wn * wn, -2.0 * z * wn]],
+            mat![[0.0], [wn * wn]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         let t = linspace(0.0, 30.0, 30_001);
         let r = &step(&g, Some(&t)).unwrap()[0];
-        let s = stepinfo_response(r, &StepInfoOptions { final_value: Some(1.0), ..Default::default() }).unwrap()[0];
+        let s =
+            stepinfo_response(r, &StepInfoOptions { final_value: Some(1.0), ..Default::default() })
+                .unwrap()[0];
         let wd = wn * (1.0 - z * z).sqrt();
-        assert!((s.overshoot - 100.0 * (-std::f64::consts::PI * z / (1.0 - z * z).sqrt()).exp()).abs() < 1e-3);
+        assert!(
+            (s.overshoot - 100.0 * (-std::f64::consts::PI * z / (1.0 - z * z).sqrt()).exp()).abs()
+                < 1e-3
+        );
         assert!((s.peak_time - std::f64::consts::PI / wd).abs() < 2e-3);
         assert!(s.settling_time > 0.0 && s.settling_time < 30.0 && s.rise_time > 0.0);
         assert!(s.undershoot == 0.0);
@@ -190,11 +202,23 @@ mod tests {
     fn degenerate_and_bad_input() {
         assert!(stepinfo(&[0.0, 1.0], &[1.0], &StepInfoOptions::default()).is_err());
         assert!(stepinfo(&[0.0, 1.0], &[0.0, f64::NAN], &StepInfoOptions::default()).is_err());
-        assert!(stepinfo(&[0.0, 1.0], &[0.0, 1.0], &StepInfoOptions { rise: (0.9, 0.1), ..Default::default() }).is_err());
+        assert!(
+            stepinfo(
+                &[0.0, 1.0],
+                &[0.0, 1.0],
+                &StepInfoOptions { rise: (0.9, 0.1), ..Default::default() }
+            )
+            .is_err()
+        );
         let s = stepinfo(&[0.0, 1.0], &[2.0, 2.0], &StepInfoOptions::default()).unwrap();
         assert!(s.rise_time.is_nan() && s.peak == 2.0);
         // Not settled at the end.
-        let s = stepinfo(&[0.0, 1.0, 2.0], &[0.0, 2.0, 0.5], &StepInfoOptions { final_value: Some(1.0), ..Default::default() }).unwrap();
+        let s = stepinfo(
+            &[0.0, 1.0, 2.0],
+            &[0.0, 2.0, 0.5],
+            &StepInfoOptions { final_value: Some(1.0), ..Default::default() },
+        )
+        .unwrap();
         assert!(s.settling_time.is_nan() && (s.overshoot - 100.0).abs() < 1e-12);
     }
 }

@@ -105,7 +105,10 @@ impl Signal {
             return Err(SsError::InvalidArgument("signal samples must be finite".into()));
         }
         if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(SsError::InvalidArgument(format!("signal sample times must increase strictly (t[{}] ≤ t[{k}])", k + 1)));
+            return Err(SsError::InvalidArgument(format!(
+                "signal sample times must increase strictly (t[{}] ≤ t[{k}])",
+                k + 1
+            )));
         }
         Ok(Signal::Samples { t, values })
     }
@@ -123,9 +126,15 @@ impl Signal {
             }
             Signal::Sine { amplitude, omega, phase } => amplitude * (omega * t + phase).sin(),
             Signal::SumOfSines(terms) => terms.iter().map(|(a, w, p)| a * (w * t + p).sin()).sum(),
-            Signal::Square { amplitude, period, duty } => periodic(*period, t, |f| if f < *duty { *amplitude } else { -amplitude }),
-            Signal::Sawtooth { amplitude, period } => periodic(*period, t, |f| amplitude * (2.0 * f - 1.0)),
-            Signal::Triangle { amplitude, period } => periodic(*period, t, |f| amplitude * (1.0 - 4.0 * (f - 0.5).abs())),
+            Signal::Square { amplitude, period, duty } => {
+                periodic(*period, t, |f| if f < *duty { *amplitude } else { -amplitude })
+            }
+            Signal::Sawtooth { amplitude, period } => {
+                periodic(*period, t, |f| amplitude * (2.0 * f - 1.0))
+            }
+            Signal::Triangle { amplitude, period } => {
+                periodic(*period, t, |f| amplitude * (1.0 - 4.0 * (f - 0.5).abs()))
+            }
             Signal::Pulse { start, width, amplitude } => {
                 if t >= *start && t < start + width {
                     *amplitude
@@ -211,7 +220,10 @@ mod tests {
         assert!(Signal::from_samples(vec![], vec![]).is_err());
         let t = linspace(0.0, 1.0, 5);
         assert_eq!(t, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
-        let u = input_matrix(&[Signal::Constant(1.0), Signal::Sine { amplitude: 1.0, omega: 1.0, phase: 0.0 }], &t);
+        let u = input_matrix(
+            &[Signal::Constant(1.0), Signal::Sine { amplitude: 1.0, omega: 1.0, phase: 0.0 }],
+            &t,
+        );
         assert_eq!((u.nrows(), u.ncols()), (5, 2));
         assert!((u[(4, 1)] - 1f64.sin()).abs() < 1e-15);
     }

@@ -1,0 +1,105 @@
+//! Every tolerance and iteration limit of the `dscale` crate, in one place.
+//!
+//! Each constant documents its formula and the reason for it. Options structs that expose a
+//! tolerance take `0.0` to mean "use the default below" (as SLICOT's `TOL ≤ 0`).
+
+/// Machine epsilon of `f64`.
+pub const EPS: f64 = f64::EPSILON;
+
+/// Osborne balancing stops when a whole sweep changes no block scaling by more than this
+/// relative amount: `max |dᵢ⁽ᵏ⁺¹⁾/dᵢ⁽ᵏ⁾ − 1| ≤ OSBORNE_TOL`.
+///
+/// Balancing only provides the starting point of the descent, which refines it to full
+/// accuracy, so a loose 1 % is enough; tighter values only cost sweeps.
+pub const OSBORNE_TOL: f64 = 1e-2;
+
+/// Maximum number of Osborne sweeps (each sweep visits every block once). Osborne's iteration
+/// converges linearly; 20 sweeps reach [`OSBORNE_TOL`] on every case seen, and when the
+/// optimal scaling is unbounded (reducible M) it would never stop without a limit.
+pub const OSBORNE_MAX_SWEEPS: usize = 20;
+
+/// Default relative stopping tolerance of the descent on σ̄(D M D⁻¹) (`FastOptions::tol`):
+/// stop when `f⁽ᵏ⁻ʲ⁾ − f⁽ᵏ⁾ ≤ FAST_TOL · f⁽ᵏ⁾` over the last [`FAST_STALL_WINDOW`] iterations.
+///
+/// The bound is meant for frequency sweeps compared at 1e-3 relative with the LMI optimum:
+/// 1e-7 leaves four digits of margin while BFGS on the nonsmooth σ̄ (linear convergence)
+/// needs only a few dozen iterations to reach it.
+pub const FAST_TOL: f64 = 1e-7;
+
+/// Number of consecutive iterations over which the relative decrease of the descent must stay
+/// below its tolerance before it stops (a single short step of the nonsmooth BFGS is no proof
+/// of stationarity: Lewis & Overton 2013 observe progress resuming after such steps).
+pub const FAST_STALL_WINDOW: usize = 3;
+
+/// Default maximum number of quasi-Newton iterations of the fast bound (all stages).
+pub const FAST_MAX_ITER: usize = 300;
+
+/// Exponents p of the smooth Schatten-p surrogates `(Σ σₖ^{2p})^{1/2p}` minimised before the
+/// nonsmooth σ̄ itself. p = 1 is the Frobenius norm (Osborne's objective); larger p are closer
+/// to σ̄ but less smooth. Two stages bring the iterate to the basin of the nonsmooth optimum
+/// with the Hessian of a smooth function, where BFGS is fastest.
+pub const FAST_SMOOTH_STAGES: [f64; 2] = [4.0, 32.0];
+
+/// Iterations allowed per smooth stage (the smooth stages only need a rough minimiser).
+pub const FAST_SMOOTH_MAX_ITER: usize = 30;
+
+/// Relative tolerance of a smooth stage: stop when the relative decrease of the surrogate is
+/// below this.
+pub const FAST_SMOOTH_TOL: f64 = 1e-4;
+
+/// Armijo (sufficient decrease) constant c₁ of the weak Wolfe line search; Lewis & Overton's
+/// choice for nonsmooth BFGS.
+pub const WOLFE_C1: f64 = 1e-4;
+
+/// Curvature constant c₂ of the weak Wolfe line search (Lewis & Overton use 0.5).
+pub const WOLFE_C2: f64 = 0.5;
+
+/// Maximum bisection/expansion steps of one weak Wolfe line search. After 30 halvings the
+/// step is 1e-9 of the first trial; no progress is possible below that in double precision.
+pub const WOLFE_MAX_STEPS: usize = 30;
+
+/// Largest step of one descent iteration in log-scaling coordinates, `‖α·h‖_∞ ≤ MAX_LOG_STEP`
+/// (a factor e⁵ ≈ 150 per iteration): keeps the first BFGS steps, taken with an identity
+/// Hessian guess, from overflowing when the optimal scaling is unbounded.
+pub const MAX_LOG_STEP: f64 = 5.0;
+
+/// Largest |log dᵢ| (relative to the geometric mean) the descent lets a block scaling reach.
+/// When the infimum over D is approached only as some dᵢ → 0 or ∞ (block-triangular M) the
+/// iterate would otherwise run off to overflow; e³⁰ ≈ 10¹³ is far beyond any useful scaling
+/// and still keeps `D M D⁻¹` finite.
+pub const MAX_LOG_SCALING: f64 = 30.0;
+
+/// Default relative accuracy of the LMI bound (`LmiOptions::tol`): the bracketing of the
+/// optimal β stops when `β_hi − β_lo ≤ LMI_TOL · β_hi`.
+///
+/// Clarabel solves each SDP to `1e-8` relative gap (its defaults), which fixes β to about
+/// that relative accuracy; asking for 1e-7 keeps the bracketing well above that noise floor.
+pub const LMI_TOL: f64 = 1e-7;
+
+/// Default maximum number of SDP solves of the LMI bound (`LmiOptions::max_solves`).
+/// Safeguarded false position converges superlinearly; bisection alone would need
+/// log₂(1/LMI_TOL) ≈ 24.
+pub const LMI_MAX_SOLVES: usize = 40;
+
+/// Clarabel's gap and feasibility tolerances for each SDP of the bracketing
+/// (`tol_gap_abs`, `tol_gap_rel`, `tol_feas`). The sign of the optimal margin t* decides each
+/// step, so it must be resolved to well below [`LMI_TOL`]; 1e-9 is as tight as the interior
+/// point method reliably reaches on these small dense cones.
+pub const SDP_TOL: f64 = 1e-8;
+
+/// Margin relative to β² below which an SDP's optimal value t* is treated as "not feasible":
+/// β is declared infeasible when `t* > −SDP_FEAS_MARGIN · β²`. An optimum within solver noise of
+/// zero proves nothing, so it only moves the lower end of the bracket.
+pub const SDP_FEAS_MARGIN: f64 = 1e-9;
+
+/// Relative size of the identity added to the LMI's D before the final certificate
+/// `D ← D + LMI_D_REGULARIZATION·tr(D)/n·I` when D is singular to working precision
+/// (mixed problems, where the optimum drives the scalings of real blocks to 0).
+/// The certified bound is recomputed with the regularised D, so this never invalidates it.
+pub const LMI_D_REGULARIZATION: f64 = 1e-10;
+
+/// Smallest eigenvalue, relative to the largest, accepted for a Hermitian scaling block
+/// before it is floored (`λ ≥ HERMITIAN_FLOOR·λ_max`) when taking its square root: below
+/// this, D is numerically singular and D⁻¹ meaningless. `√ε` keeps cond(D) ≤ 1/√ε, i.e.
+/// cond(D M D⁻¹) stays within double precision range.
+pub const HERMITIAN_FLOOR: f64 = 1.5e-8;

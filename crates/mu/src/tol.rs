@@ -1,0 +1,67 @@
+//! Every tolerance and iteration limit of the `mu` crate, in one place.
+//!
+//! Each constant documents its formula and the reason for it. Options structs that expose a
+//! tolerance take `0.0` (or `0` for counts) to mean "use the default below", as SLICOT's
+//! `TOL ≤ 0`.
+
+/// Machine epsilon of `f64`.
+pub const EPS: f64 = f64::EPSILON;
+
+/// Default relative stopping tolerance of the power iteration (`LowerOptions::tol`): stop when
+/// the two half-step estimates agree and the estimate stopped moving,
+/// `|β_a − β_w| ≤ POWER_TOL·β_a` and `|β_a⁽ᵏ⁾ − β_a⁽ᵏ⁻¹⁾| ≤ POWER_TOL·β_a⁽ᵏ⁾`.
+///
+/// The bound itself is recomputed exactly from the final Q (ρ(MQ)), so the tolerance only
+/// decides how close to the local maximum the iteration gets; 1e-9 is far below the 1e-3 at
+/// which bounds are compared, and the iteration converges linearly, so tighter costs little.
+pub const POWER_TOL: f64 = 1e-9;
+
+/// Default maximum number of power iterations per start (`LowerOptions::max_iterations`).
+/// Packard–Doyle iterations typically converge in 10–50 steps; the limit guards against the
+/// oscillation that can occur for mixed structures (Young & Doyle 1997, §IV).
+pub const POWER_MAX_ITER: usize = 300;
+
+/// Default number of random restarts after the deterministic start (`LowerOptions::restarts`).
+/// The power iteration finds a local maximum of ρ(QM); a few restarts from random vectors find
+/// the global one on all the reference cases.
+pub const POWER_RESTARTS: usize = 6;
+
+/// A block vector whose norm is below `TINY_BLOCK · ‖whole vector‖` is treated as zero in the
+/// alignment step (its direction is noise): `√ε`, the relative accuracy of a direction
+/// computed from a vector perturbed by rounding at the level ε.
+pub const TINY_BLOCK: f64 = 1.5e-8;
+
+/// An eigenvalue λ of MQ counts as real, for a structure with real scalar blocks, when
+/// `|Im λ| ≤ REAL_EIGENVALUE · |λ|` after the phase polish (rounding of the eigenvalue solver
+/// is `O(n ε ‖MQ‖)`; 1e-8 leaves room for n up to 10⁶ and for the polish's own stopping).
+pub const REAL_EIGENVALUE: f64 = 1e-8;
+
+/// Newton/secant steps of the phase polish that makes an eigenvalue of
+/// M(Q_r + e^{jφ}Q_c) real (mixed structures). The secant converges superlinearly from the
+/// power-iteration point; 30 steps is far more than needed and bounds the work.
+pub const PHASE_POLISH_STEPS: usize = 30;
+
+/// Sweep: a point of the frequency grid is re-run with random restarts when its relative gap
+/// `(upper − lower)/upper` after the warm-started pass exceeds this. 1e-4 is ten times below
+/// the 1e-3 at which sweeps are compared, so points the warm start handles well are left alone.
+pub const SWEEP_RESTART_GAP: f64 = 1e-4;
+
+/// Sweep: points per warm-start chunk. Each chunk of consecutive grid points runs on one
+/// thread, warm-starting each point from the previous one; chunks start cold. The chunking
+/// depends only on the grid, so results do not depend on the number of threads. 32 points
+/// make the cold start negligible (1 in 32) and still give 30 chunks for a 1000-point sweep.
+pub const SWEEP_CHUNK: usize = 32;
+
+/// Default number of points per decade of the automatic grid (`statespace::freq::frequency_grid`).
+pub const SWEEP_POINTS_PER_DECADE: usize = 30;
+
+/// Golden-section refinement of the peak stops when the bracket `[ω_lo, ω_hi]` satisfies
+/// `ω_hi/ω_lo − 1 ≤ REFINE_TOL` (continuous) or `ω_hi − ω_lo ≤ REFINE_TOL·ω_hi`. A peak of
+/// μ̄(ω) is smooth (quadratic) away from non-smooth crossings, so a relative error δ in ω
+/// gives a relative error O(δ²) in the peak value: 1e-4 resolves it to ~1e-8.
+pub const REFINE_TOL: f64 = 1e-4;
+
+/// Maximum evaluations of the golden-section refinement (each costs one `mussv`). Shrinking a
+/// bracket of one grid cell (say 10 % wide) to [`REFINE_TOL`] takes ⌈ln(1e-3)/ln(0.618)⌉ = 15
+/// steps; 40 leaves room for wide cells.
+pub const REFINE_MAX_EVALUATIONS: usize = 40;

@@ -1,0 +1,683 @@
+//! H∞ norm by the quadratically convergent two-step Hamiltonian algorithm of Bruinsma and
+//! Steinbuch:
+//!
+//! $$ \|G\|_\infty = \sup_{\omega} \bar\sigma\big(G(j\omega)\big), \qquad
+//!    G(s) = C (sI - A)^{-1} B + D, $$
+//!
+//! using that `γ > σ̄(D)` is a singular value of `G(jω)` if and only if `jω` is an eigenvalue
+//! of the Hamiltonian matrix
+//!
+//! $$ H(\gamma) = \begin{bmatrix} F & \gamma B R^{-1} B^\top \\
+//!    -\gamma C^\top S^{-1} C & -F^\top \end{bmatrix},\quad
+//!    F = A + B R^{-1} D^\top C,\quad R = \gamma^2 I - D^\top D,\quad S = \gamma^2 I - D D^\top. $$
+//!
+//! (This is the matrix of the zeros of `γ²I − G(−s)ᵀG(s)`; its lower-left block is
+//! `−γ²CᵀS⁻¹C` before the similarity `diag(I, γI)` that balances the two off-diagonal blocks.)
+//!
+//! # Method
+//!
+//! N. A. Bruinsma and M. Steinbuch, "A fast algorithm to compute the H∞-norm of a transfer
+//! function matrix", *Systems & Control Letters* 14(4):287–293, 1990; in the lineage of
+//! S. Boyd and V. Balakrishnan, "A regularity result for the singular values of a transfer
+//! matrix and a quadratically convergent algorithm for computing its L∞-norm", *Systems &
+//! Control Letters* 15(1):1–7, 1990, and of SLICOT `AB13DD`.
+//!
+//! 1. Lower bound `γ_lb = max σ̄(G(jω))` over `ω ∈ {0, ∞}` and the pole-based test frequencies
+//!    `|λᵢ|` and `|Im λᵢ|` of every pole `λᵢ` (this puts a test point on every resonance, so
+//!    lightly damped peaks are found in the first step).
+//! 2. With `γ = (1 + 2·tol)·γ_lb`, compute the eigenvalues of `H(γ)` and keep the purely
+//!    imaginary ones `jω₁ < … < jω_k` (`ωᵢ ≥ 0`). None: `γ` is an upper bound, stop.
+//! 3. Otherwise the intervals `[ωᵢ, ωᵢ₊₁]` contain the frequencies where `σ̄ > γ`; evaluate
+//!    `σ̄` at all midpoints, set `γ_lb` to the largest value and go to 2.
+//!
+//! Near a peak the midpoints converge quadratically to the peak frequency, so a few (2–5)
+//! eigenvalue problems of order `2n` suffice. `R⁻¹` and `S⁻¹` are formed from the SVD of `D`
+//! with `γ² − σᵢ² = (γ − σᵢ)(γ + σᵢ)`, which is exact to rounding even when `γ ≈ σ̄(D)`.
+//!
+//! Discrete-time models are mapped to continuous time by the bilinear (Cayley) transform
+//! `z = (1 + s)/(1 − s)`, which maps the unit circle onto the imaginary axis and preserves the
+//! norm: `A_c = (A + I)⁻¹(A − I)`, `B_c = √2 (A + I)⁻¹B`, `C_c = √2 C(A + I)⁻¹`,
+//! `D_c = D − C(A + I)⁻¹B`, with `ω_c = tan(ωT/2)`. (The alternative is the symplectic pencil
+//! of the discrete Riccati equation; the transform gives a standard eigenvalue problem of the
+//! same order.) Every `σ̄` is evaluated on the *original* discrete model at `z = e^{jωT}`, so the
+//! transform only steers the search: the reported norm is an attained value of the model.
+//!
+//! # Numerical aspects
+//!
+//! `lower` is always an attained value `σ̄(G(jω_peak))` (computed by Laub's Hessenberg method
+//! and an SVD, backward stable); `upper` is certified by the absence of imaginary eigenvalues
+//! of `H(upper)` under the tolerance [`tol::HINF_IMAG_AXIS`]. The eigenvalues come from
+//! faer's real QR algorithm (unstructured, backward stable). Lightly damped modes are safe: the
+//! Hamiltonian's eigenvalues near such a mode have `|Re λ| ≈ ζω`, far outside the rounding
+//! band unless the mode is itself within rounding of the axis (which the stability test reports
+//! as an infinite norm).
+
+use crate::analysis::poles::stability_margin;
+use crate::error::{Result, SsError};
+use crate::freq::HessenbergRealization;
+use crate::model::{Ss, Time};
+use crate::tol;
+use faer::prelude::Solve;
+use faer::{Mat, MatRef, c64};
+use linalg::LinalgError;
+
+/// The H∞ norm of a model with the frequency where it is attained and the bracket that the
+/// iteration certified.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HinfNorm {
+    /// `‖G‖∞`: equal to `lower`, the largest `σ̄(G(jω))` found (`f64::INFINITY` for a model
+    /// that is not stable).
+    pub norm: f64,
+    /// Frequency in rad/s where `σ̄(G(jω)) = norm`: `0.0` for a pure gain (flat response),
+    /// `f64::INFINITY` when the supremum is `σ̄(D)` at infinite frequency (continuous time; the
+    /// Nyquist frequency `π/T` in discrete time). For an unstable model: the frequency of the
+    /// pole on the stability boundary (`|Im λ|`, or `|arg λ|/T`), or `NaN` when the critical
+    /// pole is strictly outside the stability region.
+    pub peak_frequency: f64,
+    /// Number of Hamiltonian eigenvalue problems solved (0 for a pure gain or an unstable
+    /// model).
+    pub iterations: usize,
+    /// Certified lower bound: an attained value `σ̄(G(j·peak_frequency))`.
+    pub lower: f64,
+    /// Upper bound: the last `γ` whose Hamiltonian had no imaginary eigenvalue,
+    /// `upper ≤ (1 + 2·rel_tol)·lower`.
+    pub upper: f64,
+}
+
+/// H∞ norm `‖G‖∞ = sup_ω σ̄(G(jω))` (continuous) or `sup_θ σ̄(G(e^{jθ}))` (discrete) of a
+/// stable model, with the peak frequency.
+///
+/// # Arguments
+/// * `sys` — the model, `n` states, `m` inputs, `p` outputs, continuous or discrete; any `D`.
+/// * `rel_tol` — relative accuracy: on return `lower ≤ ‖G‖∞ ≤ upper ≤ (1 + 2·rel_tol)·lower`.
+///   `0.0` selects [`tol::HINF_REL_TOL`] (`1e-10`).
+///
+/// # Tolerances
+/// Imaginary eigenvalues of `H(γ)`: `|Re λ| ≤ HINF_IMAG_AXIS · ‖H‖_F` ([`tol::HINF_IMAG_AXIS`],
+/// `√ε`). Stability: [`crate::analysis::stability_margin`]
+/// ([`tol::STABILITY`]).
+///
+/// # Errors
+/// * [`SsError::InvalidArgument`] when `rel_tol` is negative or not finite.
+/// * [`SsError::NoConvergence`] when [`tol::HINF_MAX_ITERATIONS`] iterations did not close the
+///   bracket (with both bounds in the message), or an eigenvalue/SVD computation failed.
+/// * [`SsError::NotInvertible`] (discrete models only) if `A + I` is numerically singular.
+///
+/// A model that is not stable is *not* an error: its H∞ norm is infinite, and the result has
+/// `norm = lower = upper = f64::INFINITY` (never a large finite number).
+///
+/// # Method
+/// Bruinsma & Steinbuch (1990), see the module documentation; discrete models via the
+/// bilinear transform.
+///
+/// # Numerical aspects
+/// `norm` is an attained value `σ̄(G(j·peak_frequency))`; `upper/lower − 1` is the certified
+/// relative gap (typically far below `rel_tol` thanks to quadratic convergence).
+///
+/// # Example
+/// ```
+/// use faer::mat;
+/// use statespace::{Ss, norm::hinfnorm};
+/// // G(s) = 1/(s² + 0.2 s + 1): peak 1/(2ζ√(1−ζ²)) at ω = √(1−2ζ²), ζ = 0.1.
+/// let g = Ss::new(mat![[0.0, 1.0], [-1.0, -0.2]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]]).unwrap();
+/// let h = hinfnorm(&g, 0.0).unwrap();
+/// let z: f64 = 0.1;
+/// assert!((h.norm - 1.0 / (2.0 * z * (1.0 - z * z).sqrt())).abs() < 1e-9);
+/// assert!((h.peak_frequency - (1.0 - 2.0 * z * z).sqrt()).abs() < 1e-6);
+/// ```
+#[doc(alias = "norm_inf")]
+#[doc(alias = "ab13dd")]
+pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
+    if !rel_tol.is_finite() || rel_tol < 0.0 {
+        return Err(SsError::InvalidArgument(format!(
+            "hinfnorm: the relative tolerance must be finite and non-negative, got {rel_tol}"
+        )));
+    }
+    let rel_tol = if rel_tol == 0.0 { tol::HINF_REL_TOL } else { rel_tol };
+    let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
+    if m == 0 || p == 0 {
+        return Ok(HinfNorm {
+            norm: 0.0,
+            peak_frequency: 0.0,
+            iterations: 0,
+            lower: 0.0,
+            upper: 0.0,
+        });
+    }
+    let d_svd = RealSvd::new(sys.d())?;
+    let sd = d_svd.sigma.first().copied().unwrap_or(0.0);
+    if n == 0 {
+        return Ok(HinfNorm { norm: sd, peak_frequency: 0.0, iterations: 0, lower: sd, upper: sd });
+    }
+    let margin = stability_margin(sys)?;
+    if !margin.stable {
+        return Ok(infinite(unstable_peak(sys.time(), margin.critical_pole, margin.tol)));
+    }
+    let hr = HessenbergRealization::new(sys)?;
+    match sys.time() {
+        Time::Continuous => {
+            let eval = |w: f64| -> Result<f64> {
+                if w.is_infinite() {
+                    return Ok(sd);
+                }
+                sigma_at(&hr, c64::new(0.0, w))
+            };
+            let problem = Hamiltonian::new(sys.a(), sys.b(), sys.c(), &d_svd);
+            iterate(&problem, &margin.poles, eval, rel_tol, |w| w)
+        }
+        Time::Discrete { ts } => {
+            let sc = cayley(sys.a(), sys.b(), sys.c(), sys.d())?;
+            let dc_svd = RealSvd::new(sc.d())?;
+            let poles_c: Vec<c64> = margin
+                .poles
+                .iter()
+                .map(|&z| (z - c64::new(1.0, 0.0)) / (z + c64::new(1.0, 0.0)))
+                .collect();
+            // σ̄ on the original model at z = e^{jθ}, θ = 2·atan(ω_c) (θ = π at ω_c = ∞).
+            let eval = |w: f64| -> Result<f64> {
+                let theta = 2.0 * w.atan();
+                sigma_at(&hr, c64::new(theta.cos(), theta.sin()))
+            };
+            let problem = Hamiltonian::new(sc.a(), sc.b(), sc.c(), &dc_svd);
+            iterate(&problem, &poles_c, eval, rel_tol, |w| 2.0 * w.atan() / ts)
+        }
+    }
+}
+
+/// The result for a model that is not stable.
+fn infinite(peak_frequency: f64) -> HinfNorm {
+    HinfNorm {
+        norm: f64::INFINITY,
+        peak_frequency,
+        iterations: 0,
+        lower: f64::INFINITY,
+        upper: f64::INFINITY,
+    }
+}
+
+/// Frequency of the critical pole when it lies on the stability boundary (within `tol`), NaN
+/// when it is strictly outside.
+fn unstable_peak(time: Time, critical: Option<c64>, tol: f64) -> f64 {
+    let Some(l) = critical else { return f64::NAN };
+    match time {
+        Time::Continuous if l.re.abs() <= tol => l.im.abs(),
+        Time::Discrete { ts } if (l.norm() - 1.0).abs() <= tol => l.im.atan2(l.re).abs() / ts,
+        _ => f64::NAN,
+    }
+}
+
+/// `σ̄(G(s))`; `+∞` when `s` is a pole to working precision.
+fn sigma_at(hr: &HessenbergRealization, s: c64) -> Result<f64> {
+    match hr.evaluate(s) {
+        Ok(g) => sigma_max_complex(&g),
+        Err(SsError::PoleAt { .. }) => Ok(f64::INFINITY),
+        Err(e) => Err(e),
+    }
+}
+
+/// Largest singular value of a complex matrix (the 2-norm of a vector).
+fn sigma_max_complex(g: &Mat<c64>) -> Result<f64> {
+    if g.nrows() == 0 || g.ncols() == 0 {
+        return Ok(0.0);
+    }
+    if g.nrows() == 1 || g.ncols() == 1 {
+        return Ok(g.norm_l2());
+    }
+    let s = g.singular_values().map_err(|_| SsError::NoConvergence {
+        what: format!("SVD of G(jω) ({}×{})", g.nrows(), g.ncols()),
+    })?;
+    Ok(s.iter().fold(0.0_f64, |a, &b| a.max(b)))
+}
+
+/// Full SVD `D = U Σ Vᵀ` of a real matrix, singular values in decreasing order.
+struct RealSvd {
+    u: Mat<f64>,
+    v: Mat<f64>,
+    sigma: Vec<f64>,
+}
+
+impl RealSvd {
+    fn new(d: MatRef<'_, f64>) -> Result<RealSvd> {
+        let (p, m) = (d.nrows(), d.ncols());
+        if p == 0 || m == 0 {
+            return Ok(RealSvd {
+                u: Mat::identity(p, p),
+                v: Mat::identity(m, m),
+                sigma: Vec::new(),
+            });
+        }
+        let svd = d.svd().map_err(|_| {
+            SsError::from(LinalgError::NoConvergence { what: "SVD of D", iterations: 0 })
+        })?;
+        let k = p.min(m);
+        let sigma: Vec<f64> = (0..k).map(|i| svd.S()[i]).collect();
+        Ok(RealSvd { u: svd.U().to_owned(), v: svd.V().to_owned(), sigma })
+    }
+}
+
+/// The data of `H(γ)` in the singular-vector bases of `D`: `B̂ = BV`, `Ĉ = UᵀC`.
+struct Hamiltonian {
+    a: Mat<f64>,
+    bv: Mat<f64>,
+    uc: Mat<f64>,
+    sigma: Vec<f64>,
+}
+
+impl Hamiltonian {
+    fn new(a: MatRef<'_, f64>, b: MatRef<'_, f64>, c: MatRef<'_, f64>, d: &RealSvd) -> Hamiltonian {
+        Hamiltonian {
+            a: a.to_owned(),
+            bv: b * &d.v,
+            uc: d.u.transpose() * c,
+            sigma: d.sigma.clone(),
+        }
+    }
+
+    /// `1/(γ² − σᵢ²)` for the `len` directions (σᵢ = 0 beyond the rank part).
+    fn inverse_weights(&self, gamma: f64, len: usize) -> Vec<f64> {
+        (0..len)
+            .map(|i| {
+                let s = self.sigma.get(i).copied().unwrap_or(0.0);
+                1.0 / ((gamma - s) * (gamma + s))
+            })
+            .collect()
+    }
+
+    /// `H(γ)` (order 2n) for `γ > σ̄(D)`, in the balanced form of the module docs.
+    fn matrix(&self, gamma: f64) -> Mat<f64> {
+        let n = self.a.nrows();
+        let (m, p) = (self.bv.ncols(), self.uc.nrows());
+        let r = self.inverse_weights(gamma, m);
+        let s = self.inverse_weights(gamma, p);
+        // F = A + Σᵢ (rᵢσᵢ) b̂ᵢ ĉᵢ over the rank part of D.
+        let k = self.sigma.len();
+        let mut f = self.a.clone();
+        if k > 0 && self.sigma[0] > 0.0 {
+            let bs = Mat::<f64>::from_fn(n, k, |i, j| self.bv[(i, j)] * r[j] * self.sigma[j]);
+            f += &bs * self.uc.subrows(0, k);
+        }
+        let bg = Mat::<f64>::from_fn(n, m, |i, j| self.bv[(i, j)] * gamma * r[j]);
+        let g = &bg * self.bv.transpose();
+        let cg = Mat::<f64>::from_fn(p, n, |i, j| self.uc[(i, j)] * gamma * s[i]);
+        let q = self.uc.transpose() * &cg;
+        let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
+        for j in 0..n {
+            for i in 0..n {
+                h[(i, j)] = f[(i, j)];
+                h[(i, n + j)] = 0.5 * (g[(i, j)] + g[(j, i)]);
+                h[(n + i, j)] = -0.5 * (q[(i, j)] + q[(j, i)]);
+                h[(n + i, n + j)] = -f[(j, i)];
+            }
+        }
+        h
+    }
+
+    /// The nonnegative frequencies `ω` with `jω` an eigenvalue of `H(γ)`, sorted.
+    fn imaginary_frequencies(&self, gamma: f64) -> Result<Vec<f64>> {
+        let h = self.matrix(gamma);
+        let n2 = h.nrows();
+        let eigs = h.eigenvalues().map_err(|_| SsError::NoConvergence {
+            what: format!("eigenvalues of the H∞ Hamiltonian ({n2}×{n2}, γ = {gamma})"),
+        })?;
+        let band = tol::HINF_IMAG_AXIS * h.norm_l2();
+        let mut w: Vec<f64> =
+            eigs.iter().filter(|l| l.re.abs() <= band && l.im >= 0.0).map(|l| l.im).collect();
+        w.sort_by(f64::total_cmp);
+        Ok(w)
+    }
+}
+
+/// Bilinear transform of a discrete model to a continuous one with the same norm (see the
+/// module docs).
+fn cayley(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+) -> Result<Ss> {
+    let n = a.nrows();
+    let mut api = a.to_owned();
+    let mut ami = a.to_owned();
+    for i in 0..n {
+        api[(i, i)] += 1.0;
+        ami[(i, i)] -= 1.0;
+    }
+    let rcond = linalg::cond::rcond1(api.as_ref())?;
+    if rcond <= tol::SINGULAR_RCOND_FACTOR * n as f64 * tol::EPS {
+        return Err(SsError::NotInvertible(format!(
+            "hinfnorm: A + I ({n}×{n}) is singular to working precision (rcond = {rcond:e}); the model has a pole near z = −1"
+        )));
+    }
+    let lu = api.partial_piv_lu();
+    let r2 = std::f64::consts::SQRT_2;
+    let ac = lu.solve(&ami);
+    let mb = lu.solve(b);
+    let cm = lu.solve_transpose(c.transpose()).transpose().to_owned();
+    let bc = &mb * r2;
+    let ccm = &cm * r2;
+    let dc = d - c * &mb;
+    Ss::new(ac, bc, ccm, dc)
+}
+
+/// Pole-based test frequencies: `|λ|` of every pole and `|Im λ|` of every complex pole.
+fn test_frequencies(poles: &[c64]) -> Vec<f64> {
+    let mut w = Vec::with_capacity(2 * poles.len());
+    for l in poles {
+        let r = l.norm();
+        if r.is_finite() && r > 0.0 {
+            w.push(r);
+        }
+        if l.im != 0.0 && l.im.is_finite() {
+            w.push(l.im.abs());
+        }
+    }
+    w.sort_by(f64::total_cmp);
+    w.dedup();
+    w
+}
+
+/// The γ iteration on the continuous-time problem; `eval(ω_c)` is `σ̄` at continuous
+/// frequency `ω_c` (`∞` allowed) and `to_freq` maps `ω_c` to the model's frequency.
+fn iterate(
+    ham: &Hamiltonian,
+    poles: &[c64],
+    mut eval: impl FnMut(f64) -> Result<f64>,
+    rel_tol: f64,
+    to_freq: impl Fn(f64) -> f64,
+) -> Result<HinfNorm> {
+    let n = ham.a.nrows();
+    // Step 1: lower bound from ω = ∞, ω = 0 and the pole frequencies.
+    let mut lower = eval(f64::INFINITY)?;
+    let mut peak = f64::INFINITY;
+    for w in std::iter::once(0.0).chain(test_frequencies(poles)) {
+        let s = eval(w)?;
+        if s > lower {
+            (lower, peak) = (s, w);
+        }
+    }
+    if lower == 0.0 {
+        // G vanished (to the last bit) at every test point. A nonzero strictly proper entry
+        // has at most n − 1 zeros, so n more distinct points decide whether G ≡ 0.
+        for k in 0..n {
+            let w = (k + 1) as f64 / (n as f64);
+            let s = eval(w)?;
+            if s > lower {
+                (lower, peak) = (s, w);
+            }
+        }
+        if lower == 0.0 {
+            return Ok(HinfNorm {
+                norm: 0.0,
+                peak_frequency: 0.0,
+                iterations: 0,
+                lower: 0.0,
+                upper: 0.0,
+            });
+        }
+    }
+    let mut iterations = 0;
+    loop {
+        if lower.is_infinite() {
+            return Ok(infinite(to_freq(peak)));
+        }
+        let gamma = (1.0 + 2.0 * rel_tol) * lower;
+        if iterations == tol::HINF_MAX_ITERATIONS {
+            return Err(SsError::NoConvergence {
+                what: format!(
+                    "hinfnorm: Bruinsma–Steinbuch iteration ({iterations} steps; bounds {lower} ≤ ‖G‖∞ ≤ {gamma}?)"
+                ),
+            });
+        }
+        iterations += 1;
+        let w = ham.imaginary_frequencies(gamma)?;
+        let mut best = lower;
+        let mut best_w = peak;
+        for pair in w.windows(2) {
+            let mid = 0.5 * (pair[0] + pair[1]);
+            let s = eval(mid)?;
+            if s > best {
+                (best, best_w) = (s, mid);
+            }
+        }
+        if w.is_empty() || best <= lower {
+            // No imaginary eigenvalue, or only rounding-level intervals that no midpoint
+            // confirms: γ is an upper bound.
+            return Ok(HinfNorm {
+                norm: lower,
+                peak_frequency: to_freq(peak),
+                iterations,
+                lower,
+                upper: gamma,
+            });
+        }
+        (lower, peak) = (best, best_w);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::freq::{evalfr, logspace};
+    use faer::mat;
+    use proptest::prelude::*;
+    use testkit::strategies::{random_mat, random_stable, rng, with_spectrum};
+
+    fn sigma_dense(sys: &Ss, w: f64) -> f64 {
+        let s = match sys.time() {
+            Time::Continuous => c64::new(0.0, w),
+            Time::Discrete { ts } => c64::new((w * ts).cos(), (w * ts).sin()),
+        };
+        sigma_max_complex(&evalfr(sys, s).unwrap()).unwrap()
+    }
+
+    fn second_order(zeta: f64, wn: f64) -> Ss {
+        Ss::new(
+            mat![[0.0, 1.0], [-wn * wn, -2.0 * zeta * wn]],
+            mat![[0.0], [1.0]],
+            mat![[wn * wn, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn first_order_peak_at_dc() {
+        let g = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
+        let h = hinfnorm(&g, 0.0).unwrap();
+        assert!((h.norm - 1.0).abs() < 1e-14 && h.peak_frequency == 0.0, "{h:?}");
+        assert!(
+            h.lower <= h.upper
+                && h.upper <= h.lower * (1.0 + 2.0 * tol::HINF_REL_TOL) * (1.0 + 1e-15)
+        );
+    }
+
+    #[test]
+    fn lightly_damped_second_order_is_analytic() {
+        for (zeta, wn) in [(1e-4, 1.0), (1e-4, 250.0), (0.3, 2.0)] {
+            let h = hinfnorm(&second_order(zeta, wn), 0.0).unwrap();
+            let want = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt());
+            let w_peak = wn * (1.0 - 2.0 * zeta * zeta).sqrt();
+            assert!((h.norm - want).abs() <= 1e-9 * want, "ζ = {zeta}: {} vs {want}", h.norm);
+            assert!(
+                (h.peak_frequency - w_peak).abs() <= 1e-5 * wn,
+                "ζ = {zeta}: ω {} vs {w_peak}",
+                h.peak_frequency
+            );
+            // The certified upper bound really bounds the analytic norm.
+            assert!(
+                h.upper >= want * (1.0 - 1e-15) && h.upper >= h.lower && h.iterations >= 1,
+                "{h:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn pure_gain_and_empty_systems() {
+        let d = mat![[3.0, 4.0], [0.0, 0.0]];
+        let h = hinfnorm(&Ss::gain(d), 0.0).unwrap();
+        assert!((h.norm - 5.0).abs() < 1e-14 && h.iterations == 0);
+        let e = Ss::new(
+            -Mat::<f64>::identity(2, 2),
+            Mat::zeros(2, 0),
+            Mat::zeros(1, 2),
+            Mat::zeros(1, 0),
+        )
+        .unwrap();
+        assert_eq!(hinfnorm(&e, 0.0).unwrap().norm, 0.0);
+        // B = 0: G ≡ 0.
+        let z = Ss::new(
+            mat![[-1.0, 0.0], [0.0, -2.0]],
+            Mat::zeros(2, 1),
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
+        let h = hinfnorm(&z, 0.0).unwrap();
+        assert_eq!((h.norm, h.upper), (0.0, 0.0));
+    }
+
+    #[test]
+    fn peak_at_infinity_and_allpass() {
+        // G(s) = 2 − 1/(s + 1): |G| rises from 1 to 2 as ω → ∞.
+        let g = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[-1.0]], mat![[2.0]]).unwrap();
+        let h = hinfnorm(&g, 0.0).unwrap();
+        assert!((h.norm - 2.0).abs() < 1e-14 && h.peak_frequency.is_infinite(), "{h:?}");
+        assert!(h.upper <= 2.0 * (1.0 + 3.0 * tol::HINF_REL_TOL));
+        // All-pass (s − 1)/(s + 1): flat |G| = 1.
+        let ap = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[-2.0]], mat![[1.0]]).unwrap();
+        let h = hinfnorm(&ap, 0.0).unwrap();
+        assert!((h.norm - 1.0).abs() < 1e-12 && h.upper < 1.0 + 1e-9, "{h:?}");
+    }
+
+    #[test]
+    fn unstable_models_have_infinite_norm() {
+        // Poles ±2j (undamped oscillator) plus a stable mode: infinite, peak at ω = 2.
+        let osc = Ss::new(
+            mat![[0.0, 1.0, 0.0], [-4.0, 0.0, 0.0], [1.0, 0.0, -1.0]],
+            mat![[0.0], [1.0], [0.0]],
+            mat![[0.0, 0.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
+        let h = hinfnorm(&osc, 0.0).unwrap();
+        assert!(
+            h.norm.is_infinite() && h.lower.is_infinite() && (h.peak_frequency - 2.0).abs() < 1e-12,
+            "{h:?}"
+        );
+        // Right-half-plane pole: infinite, no boundary frequency.
+        let rhp = Ss::new(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
+        let h = hinfnorm(&rhp, 0.0).unwrap();
+        assert!(h.norm == f64::INFINITY && h.peak_frequency.is_nan());
+        // Discrete pole at z = −1: peak at Nyquist.
+        let d = Ss::new_discrete(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.5).unwrap();
+        let h = hinfnorm(&d, 0.0).unwrap();
+        assert!(
+            h.norm.is_infinite() && (h.peak_frequency - std::f64::consts::PI / 0.5).abs() < 1e-12
+        );
+    }
+
+    #[test]
+    fn bad_tolerance_is_an_error() {
+        let g = second_order(0.5, 1.0);
+        assert!(matches!(hinfnorm(&g, -1.0), Err(SsError::InvalidArgument(m)) if m.contains("-1")));
+        assert!(matches!(hinfnorm(&g, f64::NAN), Err(SsError::InvalidArgument(_))));
+        // A loose tolerance still brackets the norm.
+        let h = hinfnorm(&g, 1e-2).unwrap();
+        let exact = hinfnorm(&g, 0.0).unwrap().norm;
+        assert!(h.lower <= exact * (1.0 + 1e-12) && exact <= h.upper * (1.0 + 1e-12));
+    }
+
+    #[test]
+    fn mimo_with_feedthrough_matches_dense_grid() {
+        let mut r = rng(7);
+        let a = with_spectrum(&mut r, &[-0.5, -3.0], &[(-0.05, 1.5), (-0.2, 7.0)]);
+        let (b, c, d) =
+            (random_mat(&mut r, 6, 3), random_mat(&mut r, 2, 6), random_mat(&mut r, 2, 3));
+        let g = Ss::new(a, b, c, d).unwrap();
+        let h = hinfnorm(&g, 0.0).unwrap();
+        let grid = logspace(-3.0, 3.0, 4000);
+        let grid_max = grid.iter().map(|&w| sigma_dense(&g, w)).fold(0.0, f64::max);
+        assert!(h.norm >= grid_max * (1.0 - 1e-12), "{} < grid {grid_max}", h.norm);
+        assert!(h.norm <= grid_max * 1.01, "grid should come close: {} vs {grid_max}", h.norm);
+        assert!((sigma_dense(&g, h.peak_frequency) - h.norm).abs() <= 1e-10 * h.norm);
+    }
+
+    #[test]
+    fn discrete_example_matches_unit_circle_grid() {
+        // Lightly damped discrete resonance plus a real pole, sampled at T = 0.1, D ≠ 0.
+        let ts = 0.1;
+        let (rho, theta) = (0.995_f64, 0.6_f64);
+        let a = mat![
+            [rho * theta.cos(), -rho * theta.sin(), 0.0],
+            [rho * theta.sin(), rho * theta.cos(), 0.0],
+            [0.3, 0.0, 0.4]
+        ];
+        let g = Ss::new_discrete(
+            a,
+            mat![[1.0, 0.0], [0.0, 1.0], [1.0, -1.0]],
+            mat![[1.0, 0.5, 0.0], [0.0, 1.0, 2.0]],
+            mat![[0.1, 0.0], [0.0, -0.2]],
+            ts,
+        )
+        .unwrap();
+        let h = hinfnorm(&g, 0.0).unwrap();
+        let nyq = std::f64::consts::PI / ts;
+        let grid: Vec<f64> = (0..=20000).map(|k| nyq * k as f64 / 20000.0).collect();
+        let (mut gm, mut gw) = (0.0, 0.0);
+        for &w in &grid {
+            let s = sigma_dense(&g, w);
+            if s > gm {
+                (gm, gw) = (s, w);
+            }
+        }
+        assert!(
+            h.norm >= gm * (1.0 - 1e-12) && h.norm <= gm * (1.0 + 1e-3),
+            "{} vs grid {gm}",
+            h.norm
+        );
+        assert!(
+            (h.peak_frequency - gw).abs() <= 2.0 * nyq / 20000.0,
+            "{} vs {gw}",
+            h.peak_frequency
+        );
+        assert!((sigma_dense(&g, h.peak_frequency) - h.norm).abs() <= 1e-10 * h.norm);
+        assert!(h.peak_frequency >= 0.0 && h.peak_frequency <= nyq);
+    }
+
+    fn stable_discrete(r: &mut impl rand::Rng, n: usize) -> Mat<f64> {
+        let a = random_mat(r, n, n);
+        let rho = crate::analysis::poles::eigenvalues(a.as_ref(), "test")
+            .unwrap()
+            .iter()
+            .fold(0.0_f64, |x, l| x.max(l.norm()));
+        let scale = r.random_range(0.3..0.97) / rho.max(1e-3);
+        &a * scale
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(40))]
+        /// ‖G‖∞ bounds σ̄(G(jω)) on a grid, and is attained at the returned peak.
+        #[test]
+        fn norm_bounds_grid_and_is_attained(seed in any::<u64>(), n in 1usize..9, m in 1usize..4, p in 1usize..4, with_d in any::<bool>(), disc in any::<bool>()) {
+            let mut r = rng(seed);
+            let a = if disc { stable_discrete(&mut r, n) } else { random_stable(&mut r, n) };
+            let (b, c) = (random_mat(&mut r, n, m), random_mat(&mut r, p, n));
+            let d = if with_d { random_mat(&mut r, p, m) } else { Mat::zeros(p, m) };
+            let g = if disc { Ss::new_discrete(a, b, c, d, 0.2).unwrap() } else { Ss::new(a, b, c, d).unwrap() };
+            let h = hinfnorm(&g, 0.0).unwrap();
+            prop_assert!(h.norm.is_finite() && h.lower <= h.upper);
+            prop_assert!(h.upper <= h.lower * (1.0 + 2.0 * tol::HINF_REL_TOL) * (1.0 + 1e-15));
+            let grid = if disc { (0..=300).map(|k| std::f64::consts::PI / 0.2 * k as f64 / 300.0).collect() } else { logspace(-3.0, 3.0, 300) };
+            for &w in &grid {
+                let s = sigma_dense(&g, w);
+                prop_assert!(s <= h.norm * (1.0 + 1e-10), "σ̄ = {s} at ω = {w} exceeds ‖G‖∞ = {}", h.norm);
+            }
+            let at_peak = if h.peak_frequency.is_infinite() {
+                RealSvd::new(g.d()).unwrap().sigma[0]
+            } else {
+                sigma_dense(&g, h.peak_frequency)
+            };
+            prop_assert!((at_peak - h.norm).abs() <= 1e-10 * h.norm, "σ̄ at peak {at_peak} vs {}", h.norm);
+        }
+    }
+}

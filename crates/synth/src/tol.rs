@@ -1,0 +1,79 @@
+//! Every tolerance and iteration limit of the `synth` crate, in one place.
+//!
+//! Options that take a tolerance treat `0.0` as "use the default below" (as SLICOT's
+//! `TOL ≤ 0`).
+
+/// Machine epsilon of `f64`.
+pub const EPS: f64 = f64::EPSILON;
+
+/// Rank test of `D12` and `D21` (SLICOT `SB10FD`'s default `TOL = √ε`): the matrix is rank
+/// deficient when `σ_min ≤ D_RANK · σ_max`. A control weight 10⁻⁸ times smaller than the
+/// largest one already makes the loop-shifted problem ill conditioned to half the working
+/// precision, so such a `D12` is reported rather than inverted.
+pub const D_RANK: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Imaginary-axis zeros of `P12`/`P21`: an invariant zero `z` is on the axis when
+/// `|Re z| ≤ JW_ZERO_REL · |z| + JW_ZERO_ABS · ‖[A B; C D]‖_F`. The relative part (10⁻⁸,
+/// about √ε) covers the `O(√ε)` error of double zeros such as a weight's `s²`; the absolute
+/// part catches zeros at the origin, computed as `O(ε‖S‖)` noise.
+pub const JW_ZERO_REL: f64 = 1e-8;
+
+/// Absolute part of the imaginary-axis zero test, relative to `‖[A B; C D]‖_F`
+/// (see [`JW_ZERO_REL`]): `10⁴·ε ≈ 2·10⁻¹²`, a few hundred times the backward error of the
+/// zero computation.
+pub const JW_ZERO_ABS: f64 = 1e4 * EPS;
+
+/// `X∞ ⪰ 0` (and `Y∞ ⪰ 0`) holds when `λ_min(X) ≥ −PSD_REL · ‖X‖₂`. Riccati solutions near
+/// the optimal `γ` are accurate to about `κ·ε` with `κ` up to 10⁶–10⁷, so 10⁻⁹ separates
+/// rounding noise from a genuinely indefinite solution.
+pub const PSD_REL: f64 = 1e-9;
+
+/// Spectral-radius coupling test: feasible only if `ρ(X∞Y∞) < (1 − RHO_MARGIN)·γ²`. The
+/// controller divides by `I − γ⁻²Y∞X∞`; the margin keeps `‖(I − γ⁻²Y∞X∞)⁻¹‖ ≲ 10⁶`, so the
+/// central controller keeps at least ten significant digits.
+pub const RHO_MARGIN: f64 = 1e-6;
+
+/// The `D11` condition `γ > max(σ̄[D1111 D1112], σ̄[D1111; D1121])` is enforced as
+/// `γ > (1 + D11_MARGIN)·bound`: at equality `R` (and `γ²I − D1111ᵀD1111`) are singular.
+pub const D11_MARGIN: f64 = 1e-8;
+
+/// Default relative tolerance of the `γ` bisection: stop when `γ_hi − γ_lo ≤ rel_tol·γ_hi`.
+/// MATLAB's `hinfsyn` uses 10⁻²; 10⁻³ costs about three extra steps and keeps the achieved
+/// `γ` well within 1 % of the optimum.
+pub const GAMMA_REL_TOL: f64 = 1e-3;
+
+/// Bisection also stops when `γ_hi ≤ GAMMA_ZERO_REL · γ₀`, with `γ₀` the first feasible
+/// upper bound: the optimum is then zero to working accuracy (e.g. a plant that can be
+/// controlled perfectly), an infimum bisection would otherwise chase forever.
+pub const GAMMA_ZERO_REL: f64 = 1e-8;
+
+/// Factor by which the automatic upper bound grows while it is infeasible.
+pub const GAMMA_GROWTH: f64 = 10.0;
+
+/// Maximal number of growth steps of the automatic upper bound (a factor
+/// `GAMMA_GROWTH^GAMMA_MAX_GROWTH = 10¹⁶` above the initial guess).
+pub const GAMMA_MAX_GROWTH: usize = 16;
+
+/// Default maximal number of `γ` tests in the bisection (growth steps included). Geometric
+/// bisection from a bracket ratio of 10¹⁶ down to 10⁻³ needs about 70.
+pub const GAMMA_MAX_ITER: usize = 100;
+
+/// When the bracket `γ_hi/γ_lo` exceeds this ratio the next test point is the geometric mean
+/// (one test per halving of the number of decades), otherwise the arithmetic mean.
+pub const GEOMETRIC_BISECTION_RATIO: f64 = 4.0;
+
+/// If the central controller at the final `γ` does not stabilise the plant numerically
+/// (near-optimal controllers are ill conditioned), `γ` is raised by this factor of the
+/// bracket's relative tolerance and the controller recomputed, up to [`BACKOFF_STEPS`] times.
+pub const BACKOFF_FACTOR: f64 = 2.0;
+
+/// Maximal number of back-off steps (see [`BACKOFF_FACTOR`]).
+pub const BACKOFF_STEPS: usize = 6;
+
+/// `D11 = 0` (for `h2syn`) when `‖D11‖_F ≤ D11_ZERO · max(1, ‖D‖_F)`: rounding of a
+/// weighting interconnection leaves `O(ε)` residues.
+pub const D11_ZERO: f64 = 100.0 * EPS;
+
+/// A square matrix to be inverted (loop shift `I + D_K D22`, `I − γ⁻²Y∞X∞`) is singular when
+/// its reciprocal 1-norm condition number is `≤ SINGULAR_RCOND · n · ε`.
+pub const SINGULAR_RCOND: f64 = 10.0;
