@@ -24,7 +24,7 @@ pub enum Command {
         /// The .mu file.
         file: PathBuf,
     },
-    /// Check a .mu file and run its jobs (job execution is not available yet).
+    /// Check a .mu file, run its jobs and report (exit 1 if any job fails).
     Run {
         /// The .mu file.
         file: PathBuf,

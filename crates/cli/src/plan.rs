@@ -1,10 +1,12 @@
-//! From parsed arguments to an outcome: read the file, analyse it, render diagnostics.
+//! From parsed arguments to an outcome: read the file, analyse it, run its jobs, render
+//! diagnostics and progress on stderr, print or write the report.
 
 use std::io::{self, IsTerminal, Write};
 use std::path::Path;
 
 use crate::args::{Args, ColorChoice, Command};
 use crate::render::render_all;
+use dsl::report::Status;
 
 /// How a command ended; `main` maps it to the exit status.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,30 +85,89 @@ pub fn execute(args: &Args) -> Outcome {
             ));
             Outcome::Success
         }
-        Command::Run { file, .. } => {
+        Command::Run { file, out, json, quiet } => {
             let src = match read(file) {
                 Ok(s) => s,
                 Err(o) => return o,
             };
             let name = file.display().to_string();
-            let report = check_source(&name, &src, color);
-            eprint(&report.text);
-            if report.failed {
-                return Outcome::Failure;
-            }
-            let jobs: Vec<String> = report
-                .analysis
-                .program
-                .jobs()
-                .map(|b| format!("{} ({})", b.name.name, b.job.unwrap_or("?")))
-                .collect();
-            eprint(&format!(
-                "error: job execution is not available yet in this build of dkit; {name} checked \
-                 without errors, but its {} job(s) were not run: {}\n",
-                jobs.len(),
-                if jobs.is_empty() { "none".to_owned() } else { jobs.join(", ") }
-            ));
-            Outcome::Failure
+            let opts = RunFlags { out: out.as_deref(), json: *json, quiet: *quiet, color };
+            run_source(&name, &src, file.parent().unwrap_or(Path::new(".")), &opts)
         }
     }
+}
+
+/// The flags of `dkit run`.
+#[derive(Clone, Copy, Debug)]
+pub struct RunFlags<'a> {
+    /// Directory for report.json, report.md and the plots.
+    pub out: Option<&'a Path>,
+    /// Print the report as JSON on stdout.
+    pub json: bool,
+    /// No progress lines.
+    pub quiet: bool,
+    /// Colour diagnostics.
+    pub color: bool,
+}
+
+/// One progress line for a finished job.
+fn progress_line(j: &dsl::report::JobReport) -> String {
+    match j.status {
+        Status::Ok => format!("  ok     {} ({}) in {:.3} s\n", j.name, j.kind, j.seconds),
+        Status::Error => format!(
+            "  error  {} ({}): {}\n",
+            j.name,
+            j.kind,
+            j.error.as_deref().unwrap_or("failed")
+        ),
+    }
+}
+
+/// Checks and runs `src` (named `name`, `load()` relative to `base`), then reports.
+pub fn run_source(name: &str, src: &str, base: &Path, flags: &RunFlags<'_>) -> Outcome {
+    let report = check_source(name, src, flags.color);
+    eprint(&report.text);
+    if report.failed {
+        return Outcome::Failure;
+    }
+    let analysis = &report.analysis;
+    let jobs = analysis.program.jobs().count();
+    if !flags.quiet {
+        eprint(&format!("running {jobs} job(s) of {name}\n"));
+    }
+    let loader = dsl::eval::FsLoader { base: base.to_path_buf() };
+    let quiet = flags.quiet;
+    let progress = move |j: &dsl::report::JobReport| {
+        if !quiet {
+            eprint(&progress_line(j));
+        }
+    };
+    let run = dsl::run_program(analysis, name, &loader, &progress);
+    // Failures with their source location (file:line:col, caret, solver's reason).
+    let failures: Vec<dsl::Diagnostic> = run.diagnostics.clone();
+    if !failures.is_empty() {
+        eprint(&render_all(name, src, &failures, flags.color));
+    }
+    let mut outcome = if run.success() { Outcome::Success } else { Outcome::Failure };
+    if flags.json {
+        print(&crate::out::json(&run.report));
+    }
+    if let Some(dir) = flags.out {
+        match crate::out::write_all(dir, &run.report) {
+            Ok(paths) => {
+                if !flags.quiet {
+                    eprint(&format!("wrote {} file(s) to {}\n", paths.len(), dir.display()));
+                }
+            }
+            Err(e) => {
+                eprint(&format!("error: {e}\n"));
+                outcome = Outcome::Failure;
+            }
+        }
+    }
+    if !flags.quiet {
+        let ok = run.report.jobs.iter().filter(|j| j.status == Status::Ok).count();
+        eprint(&format!("{name}: {ok} of {} job(s) succeeded\n", run.report.jobs.len()));
+    }
+    outcome
 }

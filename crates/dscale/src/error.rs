@@ -40,7 +40,9 @@ pub enum DscaleError {
         what: &'static str,
     },
     /// Scaling blocks that do not match the block structure.
-    #[error("scaling block {index} is {rows}×{cols} but block {index} of the structure ({block}) needs {need}×{need}")]
+    #[error(
+        "scaling block {index} is {rows}×{cols} but block {index} of the structure ({block}) needs {need}×{need}"
+    )]
     ScalingMismatch {
         /// Position of the block (from 0).
         index: usize,

@@ -138,7 +138,11 @@ impl Scalings {
 
 /// The block-diagonal matrix of per-block scalings (1×1 for full blocks, repeated as
 /// `dᵢ·I`): on M's columns (Σ rᵢ) when `right`, on its rows (Σ cᵢ) otherwise.
-pub(crate) fn assemble_blocks(structure: &BlockStructure, blocks: &[Mat<c64>], right: bool) -> Mat<c64> {
+pub(crate) fn assemble_blocks(
+    structure: &BlockStructure,
+    blocks: &[Mat<c64>],
+    right: bool,
+) -> Mat<c64> {
     let n = if right { structure.delta_rows() } else { structure.delta_cols() };
     let mut out = Mat::<c64>::zeros(n, n);
     for ((blk, (ro, co)), d) in structure.blocks().iter().zip(structure.offsets()).zip(blocks) {
@@ -229,7 +233,10 @@ impl GScalings {
         Ok(GScalings { structure: structure.clone(), blocks: out })
     }
 
-    pub(crate) fn from_parts(structure: &BlockStructure, blocks: Vec<Option<Mat<c64>>>) -> GScalings {
+    pub(crate) fn from_parts(
+        structure: &BlockStructure,
+        blocks: Vec<Option<Mat<c64>>>,
+    ) -> GScalings {
         GScalings { structure: structure.clone(), blocks }
     }
 
@@ -240,8 +247,7 @@ impl GScalings {
 
     /// Ĝ placed like Δ: (Σ rᵢ)×(Σ cᵢ), Gᵢ at block i's Δ position, zero elsewhere.
     pub fn matrix(&self) -> Mat<c64> {
-        let mut out =
-            Mat::<c64>::zeros(self.structure.delta_rows(), self.structure.delta_cols());
+        let mut out = Mat::<c64>::zeros(self.structure.delta_rows(), self.structure.delta_cols());
         for (g, (ro, co)) in self.blocks.iter().zip(self.structure.offsets()) {
             if let Some(g) = g {
                 for j in 0..g.ncols() {
@@ -315,7 +321,10 @@ fn inverse(b: MatRef<'_, c64>) -> Mat<c64> {
 
 fn check_blocks(structure: &BlockStructure, blocks: &[Mat<c64>]) -> Result<(), DscaleError> {
     if blocks.len() != structure.blocks().len() {
-        return Err(DscaleError::ScalingCount { got: blocks.len(), need: structure.blocks().len() });
+        return Err(DscaleError::ScalingCount {
+            got: blocks.len(),
+            need: structure.blocks().len(),
+        });
     }
     for (index, (b, d)) in structure.blocks().iter().zip(blocks).enumerate() {
         let need = order(b);

@@ -158,7 +158,6 @@ pub fn upper_bound_lmi(
         };
         let sol = gevp.margin(beta)?;
         solves += 1;
-        if std::env::var("DSCALE_DEBUG").is_ok() { eprintln!("DBG beta {beta:.12} lo {lo:.12} hi {hi:.12} t {:.3e} {:?}", sol.t, sol.outcome); }
         match sol.outcome {
             SdpOutcome::Failed(f) => {
                 status = SolverStatus::SdpFailed(f);
@@ -169,15 +168,15 @@ pub fn upper_bound_lmi(
         }
         let t = sol.t;
         if t < -tol::SDP_FEAS_MARGIN * beta * beta {
-            if let Some(c) = gevp.certify(&sol.z, t)? {
-                if c.bound < best.bound {
-                    best = c;
-                }
+            if let Some(c) = gevp.certify(&sol.z, t)?
+                && c.bound < best.bound
+            {
+                best = c;
             }
-            if last_side == 1 {
-                if let Some((_, tl)) = trial_lo.as_mut() {
-                    *tl *= 0.5;
-                }
+            if last_side == 1
+                && let Some((_, tl)) = trial_lo.as_mut()
+            {
+                *tl *= 0.5;
             }
             trial_hi = Some((beta, t));
             last_side = 1;
@@ -186,10 +185,10 @@ pub fn upper_bound_lmi(
             }
         } else {
             lo = lo.max(beta);
-            if last_side == -1 {
-                if let Some((_, th)) = trial_hi.as_mut() {
-                    *th *= 0.5;
-                }
+            if last_side == -1
+                && let Some((_, th)) = trial_hi.as_mut()
+            {
+                *th *= 0.5;
             }
             trial_lo = Some((beta, t));
             last_side = -1;

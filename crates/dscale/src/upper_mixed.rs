@@ -138,11 +138,8 @@ pub(crate) fn unpack(
 ) -> (Vec<Mat<c64>>, Vec<Option<Mat<c64>>>) {
     let mut x: Vec<Mat<c64>> =
         s.blocks().iter().map(|b| Mat::zeros(scalings::order(b), scalings::order(b))).collect();
-    let mut g: Vec<Option<Mat<c64>>> = s
-        .blocks()
-        .iter()
-        .map(|b| b.is_real().then(|| Mat::zeros(b.rows(), b.rows())))
-        .collect();
+    let mut g: Vec<Option<Mat<c64>>> =
+        s.blocks().iter().map(|b| b.is_real().then(|| Mat::zeros(b.rows(), b.rows()))).collect();
     for (v, &zk) in vars.iter().zip(z) {
         match v.kind {
             VarKind::D => x[v.block] += &v.basis * zk,

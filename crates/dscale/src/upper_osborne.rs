@@ -117,7 +117,7 @@ pub fn upper_bound_fast(
             method: UpperMethod::FastDescent,
             status: SolverStatus::Converged,
             iterations: 0,
-            lower_bracket,
+            lower_bracket: lower_bracket.min(smax),
         });
     }
     let mn = Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] / smax);
@@ -152,7 +152,7 @@ pub fn upper_bound_fast(
         method: UpperMethod::FastDescent,
         status: if converged { SolverStatus::Converged } else { SolverStatus::MaxIterations },
         iterations,
-        lower_bracket,
+        lower_bracket: lower_bracket.min(bound),
     })
 }
 
@@ -247,10 +247,8 @@ impl State {
                 }
                 if row > 0.0 && col > 0.0 {
                     let new = (col / row).sqrt().sqrt();
-                    let ratio = (new / d[i]).clamp(
-                        (-tol::MAX_LOG_STEP).exp(),
-                        tol::MAX_LOG_STEP.exp(),
-                    );
+                    let ratio =
+                        (new / d[i]).clamp((-tol::MAX_LOG_STEP).exp(), tol::MAX_LOG_STEP.exp());
                     change = change.max((ratio - 1.0).abs());
                     d[i] *= ratio;
                 }
@@ -260,12 +258,16 @@ impl State {
                 break;
             }
         }
-        let dm: Vec<Mat<c64>> = p
-            .slots
-            .iter()
-            .zip(&d)
-            .map(|(sl, &x)| Mat::from_fn(sl.order, sl.order, |i, j| if i == j { c64::new(x, 0.0) } else { c64::ZERO }))
-            .collect();
+        let dm: Vec<Mat<c64>> =
+            p.slots
+                .iter()
+                .zip(&d)
+                .map(|(sl, &x)| {
+                    Mat::from_fn(sl.order, sl.order, |i, j| {
+                        if i == j { c64::new(x, 0.0) } else { c64::ZERO }
+                    })
+                })
+                .collect();
         let dinv = dm.iter().map(|b| invert(b.as_ref())).collect();
         State { d: dm, dinv }
     }
@@ -683,7 +685,8 @@ mod tests {
             Err(DscaleError::NonFinite { row: 1, col: 2, .. })
         ));
         let other = BlockStructure::new(vec![Block::Full { rows: 1, cols: 1 }; 2]).unwrap();
-        let opts = FastOptions { warm_start: Some(Scalings::identity(&other)), ..Default::default() };
+        let opts =
+            FastOptions { warm_start: Some(Scalings::identity(&other)), ..Default::default() };
         assert!(matches!(
             upper_bound_fast(Mat::<c64>::zeros(3, 3).as_ref(), &s, &opts),
             Err(DscaleError::ScalingCount { got: 2, need: 3 })
@@ -692,7 +695,12 @@ mod tests {
 
     #[test]
     fn warm_start_from_optimum_stays_there() {
-        let s = BlockStructure::new(vec![Block::Full { rows: 2, cols: 2 }, Block::Full { rows: 1, cols: 1 }, Block::RepeatedComplex { size: 2 }]).unwrap();
+        let s = BlockStructure::new(vec![
+            Block::Full { rows: 2, cols: 2 },
+            Block::Full { rows: 1, cols: 1 },
+            Block::RepeatedComplex { size: 2 },
+        ])
+        .unwrap();
         let m = cmat(5, 5, 5);
         let ub = upper_bound_fast(m.as_ref(), &s, &FastOptions::default()).unwrap();
         let opts = FastOptions { warm_start: Some(ub.d.clone()), ..Default::default() };

@@ -182,6 +182,10 @@ fn timing_twelve_by_twelve_four_full_blocks() {
         .collect();
     let t_lmi = t0.elapsed().as_secs_f64() / ms.len() as f64;
     let worst = fast.iter().zip(&lmi).map(|(f, l)| (f - l) / l).fold(0.0, f64::max);
-    eprintln!("12x12, 4 full 3x3 blocks: fast {:.3} ms, LMI {:.3} ms, worst rel gap {worst:.2e}", t_fast * 1e3, t_lmi * 1e3);
+    eprintln!(
+        "12x12, 4 full 3x3 blocks: fast {:.3} ms, LMI {:.3} ms, worst rel gap {worst:.2e}",
+        t_fast * 1e3,
+        t_lmi * 1e3
+    );
     assert!(worst <= 1e-3);
 }

@@ -78,9 +78,18 @@ fn constant_matrices_match_the_reference_lmi_bounds() {
 
         let fast = upper_bound_fast(m.as_ref(), &s, &FastOptions::default()).unwrap();
         assert!(fast.bound >= lb * (1.0 - 1e-9), "{name}: fast {} below lb {lb}", fast.bound);
-        assert!(fast.bound >= lmi.bound * (1.0 - 1e-6), "{name}: fast {} < LMI {}", fast.bound, lmi.bound);
+        assert!(
+            fast.bound >= lmi.bound * (1.0 - 1e-6),
+            "{name}: fast {} < LMI {}",
+            fast.bound,
+            lmi.bound
+        );
         if !s.has_real() {
-            assert!(rel(fast.bound, reference) <= 1e-3, "{name}: fast {} vs {reference}", fast.bound);
+            assert!(
+                rel(fast.bound, reference) <= 1e-3,
+                "{name}: fast {} vs {reference}",
+                fast.bound
+            );
         }
     }
 }
@@ -88,9 +97,7 @@ fn constant_matrices_match_the_reference_lmi_bounds() {
 /// M(jω) = C (jωI − A)⁻¹ B + D.
 fn freq_response(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, w: f64) -> Mat<c64> {
     let n = a.nrows();
-    let lhs = Mat::from_fn(n, n, |i, j| {
-        c64::new(-a[(i, j)], if i == j { w } else { 0.0 })
-    });
+    let lhs = Mat::from_fn(n, n, |i, j| c64::new(-a[(i, j)], if i == j { w } else { 0.0 }));
     let bc = Mat::from_fn(b.nrows(), b.ncols(), |i, j| c64::new(b[(i, j)], 0.0));
     let x = lhs.partial_piv_lu().solve(&bc);
     let cc = Mat::from_fn(c.nrows(), c.ncols(), |i, j| c64::new(c[(i, j)], 0.0));

@@ -9,8 +9,16 @@
 //!    literal shapes, interconnect signals and simple static types, and lowers the file to a
 //!    [`check::Program`] (bindings with kinds, types and spans).
 //!
-//! Diagnostics are data ([`Diagnostic`]); nothing here prints. The `cli` crate renders them.
-//! Job execution (numerical solvers) is not part of this crate yet.
+//! 3. [`eval`]: values (matrices, transfer functions, state-space models, block structures,
+//!    uncertain atoms) and expression evaluation with spans; `load()` of CSV and MATLAB v5
+//!    files through a [`eval::Loader`]; `interconnect` blocks built with `connect`.
+//! 4. [`jobs`]: the job graph (a DAG over the bindings, levels run in parallel with rayon) and
+//!    one function per job kind calling the solver crates.
+//! 5. [`report`]: the [`report::Report`] data (serde `Serialize`, schema in
+//!    `docs/report-schema.md`).
+//!
+//! Diagnostics and reports are data; nothing here prints or writes files (only `load()`
+//! reads them). The `cli` crate renders diagnostics and writes the report.
 //!
 //! ```
 //! let src = "let A = [0 1; -2 -3]\nlet G = ss(A, [0; 1], [1 0], 0)\nlet n = hinfnorm(G)\n";
@@ -21,9 +29,14 @@
 
 pub mod check;
 pub mod diagnostic;
+pub mod eval;
+pub mod jobs;
+pub mod report;
 pub mod syntax;
+pub mod tol;
 
 pub use check::{Program, check};
+pub use jobs::{RunOutput, run_program};
 pub use diagnostic::{Diagnostic, Severity, has_errors};
 pub use syntax::ast;
 pub use syntax::lines::{LineCol, LineIndex};

@@ -57,6 +57,8 @@ mod blas3;
 mod cholesky;
 #[cfg(not(feature = "openblas"))]
 mod eig_sym;
+// With `openblas` only the error record is used; the FFI helpers serve our own routines.
+#[cfg_attr(feature = "openblas", allow(dead_code))]
 mod ffi;
 #[cfg(not(feature = "openblas"))]
 mod lu;

@@ -597,15 +597,31 @@ impl Layout {
             return Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors });
         }
         // Mixed: polish the common phase of the complex blocks so that the tracked eigenvalue
-        // is real.
-        let qmax = self.q_max_norm(&q, true);
-        if qmax > 0.0 {
-            if let Some((lam, phase, real)) = self.phase_polish(m, &q, nc)? {
-                if real && lam.norm() > 0.0 {
-                    let qm = self.q_matrix(&q, nc, phase, true);
-                    let delta = scaled(&qm, c64::new(1.0 / lam.re, 0.0));
-                    best = (lam.re.abs() / qmax, delta, run.converged);
+        // is real, then improve the real scalars by coordinate ascent over the vertices ±1.
+        let mut q = q;
+        if let Some((bound, delta)) = self.mixed_candidate(m, &q, nc)? {
+            best = (bound, delta, run.converged);
+        }
+        for _ in 0..tol::MIXED_VERTEX_SWEEPS {
+            let mut improved = false;
+            for (k, slot) in self.slots.iter().enumerate() {
+                if slot.kind != Kind::Real {
+                    continue;
                 }
+                for v in [-1.0, 1.0] {
+                    let old = q[k].clone();
+                    q[k] = BlockQ::Scalar(c64::new(v, 0.0));
+                    match self.mixed_candidate(m, &q, nc)? {
+                        Some((bound, delta)) if bound > best.0 * (1.0 + tol::POWER_TOL) => {
+                            best = (bound, delta, run.converged);
+                            improved = true;
+                        }
+                        _ => q[k] = old,
+                    }
+                }
+            }
+            if !improved {
+                break;
             }
         }
         // Complex part alone (real blocks zero, phase free): always a valid candidate.
@@ -620,6 +636,27 @@ impl Layout {
             }
         }
         Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors })
+    }
+
+    /// The certified candidate of a mixed Q: the phase-polished real eigenvalue, as
+    /// (bound, Δ), or `None` when no real eigenvalue was reached.
+    fn mixed_candidate(
+        &self,
+        m: MatRef<'_, c64>,
+        q: &[BlockQ],
+        nc: usize,
+    ) -> Result<Option<(f64, Mat<c64>)>, MuError> {
+        let qmax = self.q_max_norm(q, true);
+        if qmax == 0.0 {
+            return Ok(None);
+        }
+        match self.phase_polish(m, q, nc)? {
+            Some((lam, phase, true)) if lam.norm() > 0.0 => {
+                let qm = self.q_matrix(q, nc, phase, true);
+                Ok(Some((lam.re.abs() / qmax, scaled(&qm, c64::new(1.0 / lam.re, 0.0)))))
+            }
+            _ => Ok(None),
+        }
     }
 
     /// Secant iteration on the common phase φ of the complex blocks so that the eigenvalue of

@@ -98,7 +98,6 @@ pub struct MuBounds {
 /// let b = mussv(m.as_ref(), &s, &MussvOptions::default()).unwrap();
 /// assert!((b.upper - 2.0).abs() < 1e-6 && (b.lower - 2.0).abs() < 1e-6);
 /// ```
-#[doc(alias = "mussv")]
 pub fn mussv(
     m: MatRef<'_, c64>,
     s: &BlockStructure,

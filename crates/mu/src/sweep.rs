@@ -307,7 +307,7 @@ impl Context<'_> {
         let base = points.len();
         let warm = points[k].1.clone();
         let mut added: Vec<(f64, MuBounds)> = Vec::new();
-        let mut eval = |x: f64, added: &mut Vec<(f64, MuBounds)>| -> Result<f64, MuError> {
+        let eval = |x: f64, added: &mut Vec<(f64, MuBounds)>| -> Result<f64, MuError> {
             let w = to_w(x);
             let bnd = self.point(w, Some(&warm), base + added.len())?;
             let u = bnd.upper;

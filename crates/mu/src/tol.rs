@@ -41,6 +41,12 @@ pub const REAL_EIGENVALUE: f64 = 1e-8;
 /// power-iteration point; 30 steps is far more than needed and bounds the work.
 pub const PHASE_POLISH_STEPS: usize = 30;
 
+/// Sweeps of the coordinate ascent that follows the mixed power iteration: each sweep tries
+/// every real scalar block at the vertices qᵢ = ±1 (where the maximum of ρ_R(MQ) over a real
+/// parameter typically lies, the eigenvalue being multi-affine in q) and keeps improvements.
+/// Three sweeps settle every case seen; each costs 2·(number of real blocks) phase polishes.
+pub const MIXED_VERTEX_SWEEPS: usize = 3;
+
 /// Sweep: a point of the frequency grid is re-run with random restarts when its relative gap
 /// `(upper − lower)/upper` after the warm-started pass exceeds this. 1e-4 is ten times below
 /// the 1e-3 at which sweeps are compared, so points the warm start handles well are left alone.

@@ -128,7 +128,11 @@ pub(crate) fn projections(
                 let ytx = y.transpose() * &x;
                 let rc = linalg::cond::rcond1(ytx.as_ref())?;
                 if rc <= SINGULAR_FACTOR * EPS {
-                    return Err(ReduceError::Singular { what: "YᵀX (balancing-free projection)", n: len, rcond: rc });
+                    return Err(ReduceError::Singular {
+                        what: "YᵀX (balancing-free projection)",
+                        n: len,
+                        rcond: rc,
+                    });
                 }
                 rcond = rcond.min(rc);
                 let block = ytx.partial_piv_lu().solve(y.transpose());
@@ -140,6 +144,9 @@ pub(crate) fn projections(
     }
 }
 
+/// `(A_r, B_r, C_r, D_r, rcond(M))` of a residualization.
+type Residualized = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, f64);
+
 /// Residualizes the states `r..` of `(A, B, C, D)` (singular perturbation approximation).
 pub(crate) fn residualize(
     a: &Mat<f64>,
@@ -148,7 +155,7 @@ pub(crate) fn residualize(
     d: &Mat<f64>,
     r: usize,
     time: Time,
-) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, f64), ReduceError> {
+) -> Result<Residualized, ReduceError> {
     let k = a.nrows();
     let q = k - r;
     if q == 0 {
@@ -162,7 +169,11 @@ pub(crate) fn residualize(
     }
     let rcond = linalg::cond::rcond1(m.as_ref())?;
     if rcond <= SINGULAR_FACTOR * EPS {
-        let what = if time.is_discrete() { "A22 − I (singular perturbation)" } else { "A22 (singular perturbation)" };
+        let what = if time.is_discrete() {
+            "A22 − I (singular perturbation)"
+        } else {
+            "A22 (singular perturbation)"
+        };
         return Err(ReduceError::Singular { what, n: q, rcond });
     }
     let m_inv_a21 = m.partial_piv_lu().solve(a.as_ref().submatrix(r, 0, q, r));
@@ -278,7 +289,8 @@ mod tests {
     fn random_sys(seed: u64, n: usize, m: usize, p: usize) -> Ss {
         let mut r = rng(seed);
         let a = random_stable(&mut r, n);
-        Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m)).unwrap()
+        Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m))
+            .unwrap()
     }
 
     fn err_inf(g: &Ss, h: &Ss) -> f64 {
@@ -357,10 +369,17 @@ mod tests {
     fn discrete_truncation_and_spa() {
         let mut r = rng(4);
         let a = with_spectrum(&mut r, &[0.9, -0.5, 0.2, 0.7], &[(0.3, 0.6)]) * 1.0;
-        let g = Ss::new_discrete(a, random_mat(&mut r, 6, 1), random_mat(&mut r, 1, 6), mat![[0.3]], 0.1)
-            .unwrap();
+        let g = Ss::new_discrete(
+            a,
+            random_mat(&mut r, 6, 1),
+            random_mat(&mut r, 1, 6),
+            mat![[0.3]],
+            0.1,
+        )
+        .unwrap();
         for method in [Method::Truncate, Method::SingularPerturbation] {
-            let red = balanced_truncation(&g, &BalredOptions { method, ..BalredOptions::order(3) }).unwrap();
+            let red = balanced_truncation(&g, &BalredOptions { method, ..BalredOptions::order(3) })
+                .unwrap();
             let e = err_inf(&g, &red.system);
             assert!(e <= red.error_bound * (1.0 + 1e-9), "{method:?}: {e} > {}", red.error_bound);
         }
@@ -378,13 +397,15 @@ mod tests {
     fn unstable_part_is_kept() {
         let mut r = rng(5);
         let a = with_spectrum(&mut r, &[-1.0, -2.0, -30.0, 0.5, -0.3], &[(-0.2, 3.0), (1.0, 2.0)]);
-        let g = Ss::new(a, random_mat(&mut r, 9, 1), random_mat(&mut r, 1, 9), mat![[0.0]]).unwrap();
+        let g =
+            Ss::new(a, random_mat(&mut r, 9, 1), random_mat(&mut r, 1, 9), mat![[0.0]]).unwrap();
         let red = balanced_truncation(&g, &BalredOptions::order(6)).unwrap();
         assert_eq!(red.antistable_order, 3);
         assert_eq!(red.stable_order, 3);
         assert_eq!(red.order, 6);
         assert!(red.split.is_some());
-        let unstable = statespace::analysis::poles(&red.system).unwrap().iter().filter(|l| l.re > 0.0).count();
+        let unstable =
+            statespace::analysis::poles(&red.system).unwrap().iter().filter(|l| l.re > 0.0).count();
         assert_eq!(unstable, 3);
         assert!(err_grid(&g, &red.system) <= red.error_bound * (1.0 + 1e-9));
         assert!(matches!(
@@ -396,13 +417,21 @@ mod tests {
     #[test]
     fn equal_hsvs_move_the_order() {
         // Two identical decoupled channels: every σ is double.
-        let a = mat![[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -5.0, 0.0], [0.0, 0.0, 0.0, -5.0]];
+        let a = mat![
+            [-1.0, 0.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0, 0.0],
+            [0.0, 0.0, -5.0, 0.0],
+            [0.0, 0.0, 0.0, -5.0]
+        ];
         let b = mat![[1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
         let c = mat![[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0]];
         let g = Ss::new(a, b, c, Mat::zeros(2, 2)).unwrap();
         let red = balanced_truncation(&g, &BalredOptions::order(3)).unwrap();
         assert_eq!(red.order, 2);
-        assert!(matches!(red.order_choice.moves[..], [OrderMove::EqualPair { from: 3, to: 2, .. }]));
+        assert!(matches!(
+            red.order_choice.moves[..],
+            [OrderMove::EqualPair { from: 3, to: 2, .. }]
+        ));
         assert!((red.error_bound - 2.0 * red.hsv[3]).abs() < 1e-14);
         assert!(err_inf(&g, &red.system) <= red.error_bound * (1.0 + 1e-9));
     }
@@ -410,8 +439,11 @@ mod tests {
     #[test]
     fn tolerance_and_gap_orders() {
         let g = random_sys(6, 10, 1, 1);
-        let red = balanced_truncation(&g, &BalredOptions { order: Order::Tolerance(1e-3), ..Default::default() })
-            .unwrap();
+        let red = balanced_truncation(
+            &g,
+            &BalredOptions { order: Order::Tolerance(1e-3), ..Default::default() },
+        )
+        .unwrap();
         assert!(red.error_bound <= 1e-3);
         assert!(err_inf(&g, &red.system) <= 1e-3);
         let gap = balanced_truncation(

@@ -23,11 +23,13 @@
 //! `‖F − D_F‖_∞ ≤ Σ` distinct tail values (Glover 1984, Theorem 9.7), and
 //! `Ĝ_s + D_F` meets the bound above.
 //!
-//! **Which D is returned.** `D₀` is not unique. Glover's plain `D̂ = D − σU` (what SLICOT
-//! `AB09CD`/`AB09JD` return) usually gives a smaller error but carries no guarantee, and
-//! `D̂ + D_F` carries the guarantee. Both errors are measured (Bruinsma–Steinbuch H∞ norm)
-//! and the smaller is kept, so the result is never worse than SLICOT's and always within the
-//! bound; the measured value is [`Reduced::measured_error`].
+//! **Which approximant is returned.** Neither `U` (for `p ≠ m`) nor `D₀` is unique. Two
+//! candidates are built: SLICOT `AB09CX`'s (minimum-norm `U` on the unpadded system, plain
+//! `D̂ = D − σU`; usually the smaller error, but without a proof of the H∞ bound for
+//! `p ≠ m`), and the guaranteed one (system padded to square, orthogonal `U`, `D̂ + D_F`).
+//! Both errors are measured (Bruinsma–Steinbuch H∞ norm) and the smaller is kept, so the
+//! result is within the bound and no worse than SLICOT's; the measured value is
+//! [`Reduced::measured_error`].
 //!
 //! # References
 //!
@@ -71,15 +73,18 @@ impl HankelOptions {
     }
 }
 
-/// One all-pass dilation step on a *square* (`q×q`, padded) balanced minimal realization
-/// `(a, b, c, d)` with Hankel singular values `sig` (descending), the group `r..r+l` equal to
-/// `σ = sig[r]`. Returns `(Ã, B̃, C̃, D̂, Γ, rcond)` of order `k − l` (`Γ` as its diagonal):
-/// Glover's `(Â, B̂, Ĉ)` in the coordinates `x̃ = |Γ|^{1/2}x`, where its Gramians
-/// `Σ₁Γ⁻¹`, `Σ₁Γ` both become `Σ₁·sign(Γ)`. Without this scaling the rows of `Â` belonging to
-/// `σᵢ` close to `σ` would be `1/|σᵢ² − σ²|` times larger than the others.
+/// One all-pass dilation step on a balanced minimal realization `(a, b, c, d)` with Hankel
+/// singular values `sig` (descending), the group `r..r+l` equal to `σ = sig[r]`. Returns
+/// `(Ã, B̃, C̃, D̂, Γ, rcond)` of order `k − l` (`Γ` as its diagonal): Glover's `(Â, B̂, Ĉ)`
+/// in the coordinates `x̃ = |Γ|^{1/2}x`, where its Gramians `Σ₁Γ⁻¹`, `Σ₁Γ` both become
+/// `Σ₁·sign(Γ)`. Without this scaling the rows of `Â` belonging to `σᵢ` close to `σ` would be
+/// `1/|σᵢ² − σ²|` times larger than the others.
 ///
-/// `U` is the orthogonal matrix with `C₂ᵀU = −B₂`: from `C₂ᵀ = Q_k S_k P_kᵀ` (rank `k`) and
-/// `W = B₂ᵀQ_kS_k⁻¹` (orthonormal since `B₂B₂ᵀ = C₂ᵀC₂`), `U = −(P_kWᵀ + P_⊥W_⊥ᵀ)`.
+/// `U` solves `C₂ᵀU = −B₂`: from `C₂ᵀ = Q_k S_k P_kᵀ` (rank `k`) and `W = B₂ᵀQ_kS_k⁻¹`
+/// (orthonormal since `B₂B₂ᵀ = C₂ᵀC₂`), the minimum-norm solution is `U = −P_kWᵀ` (SLICOT
+/// `AB09CX`'s choice). With `complete` (square systems only) it is completed to the
+/// orthogonal `U = −(P_kWᵀ + P_⊥W_⊥ᵀ)` for which Glover's theorems (all-pass error,
+/// Gramians of the antistable part) hold.
 #[allow(clippy::type_complexity)]
 fn dilation(
     a: &Mat<f64>,
@@ -89,10 +94,10 @@ fn dilation(
     sig: &[f64],
     r: usize,
     l: usize,
+    complete: bool,
 ) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, Vec<f64>, f64), ReduceError> {
     let k = sig.len();
-    let nq = b.ncols();
-    let (m, p) = (nq, nq);
+    let (m, p) = (b.ncols(), c.nrows());
     let sigma = sig[r];
     let keep: Vec<usize> = (0..r).chain(r + l..k).collect();
     let q = keep.len();
@@ -101,23 +106,27 @@ fn dilation(
     let b1 = Mat::from_fn(q, m, |i, j| b[(keep[i], j)]);
     let c1 = Mat::from_fn(p, q, |i, j| c[(i, keep[j])]);
     let b2 = b.as_ref().subrows(r, l).to_owned();
-    let c2t = c.as_ref().subcols(r, l).transpose().to_owned(); // l×q
-    let svd = c2t.svd().map_err(|_| ReduceError::SvdNoConvergence { what: "C₂ᵀ (Glover's U)" })?;
+    let c2t = c.as_ref().subcols(r, l).transpose().to_owned(); // l×p
+    let svd =
+        c2t.svd().map_err(|_| ReduceError::SvdNoConvergence { what: "C₂ᵀ (Glover's U)" })?;
     let sv: Vec<f64> = svd.S().column_vector().iter().copied().collect();
     let smax = sv.iter().copied().fold(0.0_f64, f64::max);
-    let rank_tol = PINV_RANK_FACTOR * l.max(nq) as f64 * EPS * smax;
+    let rank_tol = PINV_RANK_FACTOR * l.max(p) as f64 * EPS * smax;
     let rank = sv.iter().filter(|&&x| x > rank_tol).count();
     let pk = svd.V().subcols(0, rank);
-    let p_perp = svd.V().subcols(rank, nq - rank);
-    let mut w = b2.transpose() * svd.U().subcols(0, rank); // q×k, then scaled by S⁻¹
+    let mut w = b2.transpose() * svd.U().subcols(0, rank); // m×k, then scaled by S⁻¹
     for t in 0..rank {
-        for i in 0..nq {
+        for i in 0..m {
             w[(i, t)] /= sv[t];
         }
     }
-    let w_full = if rank == 0 { Mat::<f64>::identity(nq, nq) } else { w.qr().compute_Q() };
-    let w_perp = w_full.as_ref().subcols(rank, nq - rank);
-    let u = -(pk * w.transpose() + p_perp * w_perp.transpose());
+    let mut u = -(pk * w.transpose());
+    if complete && p == m {
+        let p_perp = svd.V().subcols(rank, p - rank);
+        let w_full = if rank == 0 { Mat::<f64>::identity(m, m) } else { w.qr().compute_Q() };
+        let w_perp = w_full.as_ref().subcols(rank, m - rank);
+        u -= p_perp * w_perp.transpose();
+    }
     // Γ = Σ₁² − σ²I as (σᵢ − σ)(σᵢ + σ), without cancellation. Γ⁻¹ is a diagonal scaling, so
     // what matters is each entry relative to its own size: rcond = min |σᵢ − σ| / (σᵢ + σ).
     let gamma: Vec<f64> = s1.iter().map(|&x| (x - sigma) * (x + sigma)).collect();
@@ -162,8 +171,11 @@ fn group_len(sig: &[f64], start: usize, tol: f64) -> usize {
     sig[start..].iter().take_while(|&&x| (x - sig[start]).abs() <= tol).count()
 }
 
+/// `(A, B, C)` of a realization.
+type Abc = (Mat<f64>, Mat<f64>, Mat<f64>);
+
 /// Balanced minimal realization (square-root projection) of a stable system.
-fn balanced(sys: &Ss, h: &HankelSingularValues, k: usize) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), ReduceError> {
+fn balanced(sys: &Ss, h: &HankelSingularValues, k: usize) -> Result<Abc, ReduceError> {
     let (tl, tr, _) = crate::balanced_truncation::projections(h, k, k, Projection::SquareRoot)?;
     Ok((&tl * sys.a() * &tr, &tl * sys.b(), sys.c() * &tr))
 }
@@ -193,7 +205,7 @@ fn zeroth_order_d(f: &Ss) -> Result<(Mat<f64>, f64), ReduceError> {
             r -= 1;
         }
         let l = k - r;
-        let (ah, bh, ch, dh, _, rc) = dilation(&a, &b, &c, &d, &sig, r, l)?;
+        let (ah, bh, ch, dh, _, rc) = dilation(&a, &b, &c, &d, &sig, r, l, true)?;
         rcond = rcond.min(rc);
         // All γᵢ > 0 here, so the scaled dilation is balanced with the same Σ₁.
         a = ah;
@@ -206,9 +218,14 @@ fn zeroth_order_d(f: &Ss) -> Result<(Mat<f64>, f64), ReduceError> {
     Ok((d, rcond))
 }
 
-fn reduce_stable(sys: &Ss, h: &HankelSingularValues, r: usize) -> Result<StableReduction, ReduceError> {
+fn reduce_stable(
+    sys: &Ss,
+    h: &HankelSingularValues,
+    r: usize,
+) -> Result<StableReduction, ReduceError> {
     let nmin = h.minimal_order;
     let d = sys.d().to_owned();
+    let (p, m) = (sys.noutputs(), sys.ninputs());
     if r >= nmin {
         let (a, b, c) = balanced(sys, h, nmin)?;
         let next = h.values.get(nmin).copied().unwrap_or(0.0);
@@ -220,39 +237,46 @@ fn reduce_stable(sys: &Ss, h: &HankelSingularValues, r: usize) -> Result<StableR
         });
     }
     let (a, b, c) = balanced(sys, h, nmin)?;
-    // Pad to a square system [G 0] or [G; 0] so that Glover's U is orthogonal.
-    let (p, m) = (sys.noutputs(), sys.ninputs());
+    let sig = &h.values[..nmin];
+    let l = group_len(sig, r, equal_tol(&h.values));
+    let sigma = sig[r];
+    // Candidate 1: the minimum-norm U on the unpadded system with D − σU (SLICOT AB09CD).
+    // Its inertia is not guaranteed for p ≠ m, so a wrong count only drops the candidate.
+    let (ah, bh, ch, dh, _, rc1) = dilation(&a, &b, &c, &d, sig, r, l, false)?;
+    let plain = split_abc(ah.as_ref(), bh.as_ref(), ch.as_ref(), Time::Continuous)?;
+    let plain = if plain.as_.nrows() == r {
+        Some(sys.rebuild(plain.as_, plain.bs, plain.cs, dh)?)
+    } else {
+        None
+    };
+    // Candidate 2: the padded square system [G 0] or [G; 0] with orthogonal U, and D_F.
     let nq = p.max(m);
     let bp = Mat::from_fn(nmin, nq, |i, j| if j < m { b[(i, j)] } else { 0.0 });
     let cp = Mat::from_fn(nq, nmin, |i, j| if i < p { c[(i, j)] } else { 0.0 });
     let dp = Mat::from_fn(nq, nq, |i, j| if i < p && j < m { d[(i, j)] } else { 0.0 });
-    let sig = &h.values[..nmin];
-    let l = group_len(sig, r, equal_tol(&h.values));
-    let sigma = sig[r];
-    let (ah, bh, ch, dh, _, rcond) = dilation(&a, &bp, &cp, &dp, sig, r, l)?;
+    let (ah, bh, ch, dh, _, rc2) = dilation(&a, &bp, &cp, &dp, sig, r, l, true)?;
     let parts = split_abc(ah.as_ref(), bh.as_ref(), ch.as_ref(), Time::Continuous)?;
     if parts.as_.nrows() != r {
         return Err(ReduceError::HankelInertia { expected: r, found: parts.as_.nrows() });
     }
     // F(−s) = (−A_u, −B_u, C_u) is stable; its D_F makes the H∞ bound hold.
     let f = Ss::new(-&parts.au, -&parts.bu, parts.cu.clone(), Mat::zeros(nq, nq))?;
-    let (df, rc2) = zeroth_order_d(&f)?;
+    let (df, rc3) = zeroth_order_d(&f)?;
+    let dr = (&dh + &df).as_ref().submatrix(0, 0, p, m).to_owned();
     let br = parts.bs.as_ref().subcols(0, m).to_owned();
     let cr = parts.cs.as_ref().subrows(0, p).to_owned();
-    // Two feedthroughs: Glover's D − σU (SLICOT AB09CD's choice, often the smaller error)
-    // and D − σU + D_F (the one the bound is proved for). Keep whichever has the smaller
-    // measured error; the bound then holds for the kept one as well.
-    let glover = sys.rebuild(parts.as_.clone(), br.clone(), cr.clone(), dh.as_ref().submatrix(0, 0, p, m).to_owned())?;
-    let optimal = sys.rebuild(parts.as_, br, cr, (&dh + &df).as_ref().submatrix(0, 0, p, m).to_owned())?;
-    let e_glover = hinfnorm(&difference(sys, &glover)?, 0.0)?.norm;
-    let e_optimal = hinfnorm(&difference(sys, &optimal)?, 0.0)?.norm;
-    let (system, measured) = if e_glover <= e_optimal { (glover, e_glover) } else { (optimal, e_optimal) };
-    Ok(StableReduction {
-        system,
-        hankel_error: Some(sigma),
-        measured_error: Some(measured),
-        rcond: rcond.min(rc2),
-    })
+    let optimal = sys.rebuild(parts.as_, br, cr, dr)?;
+    // Keep whichever has the smaller measured error; the bound holds for the kept one too.
+    let mut best = (hinfnorm(&difference(sys, &optimal)?, 0.0)?.norm, optimal);
+    if let Some(plain) = plain {
+        let e = hinfnorm(&difference(sys, &plain)?, 0.0)?.norm;
+        if e <= best.0 {
+            best = (e, plain);
+        }
+    }
+    let (measured, system) = best;
+    let rcond = rc1.min(rc2).min(rc3);
+    Ok(StableReduction { system, hankel_error: Some(sigma), measured_error: Some(measured), rcond })
 }
 
 /// Optimal Hankel-norm approximation (Glover 1984; MATLAB `hankelmr`).
@@ -308,9 +332,19 @@ fn reduce_stable(sys: &Ss, h: &HankelSingularValues, r: usize) -> Result<StableR
 #[doc(alias = "hnamodred")]
 pub fn hankel_norm_approximation(sys: &Ss, opts: &HankelOptions) -> Result<Reduced, ReduceError> {
     if sys.time().is_discrete() {
-        return Err(ReduceError::DiscreteTime { what: "hankel_norm_approximation", time: sys.time().to_string() });
+        return Err(ReduceError::DiscreteTime {
+            what: "hankel_norm_approximation",
+            time: sys.time().to_string(),
+        });
     }
-    reduce_with(sys, opts.order, opts.zero_tol, BoundKind::TailSum, Algorithm::HankelNorm, reduce_stable)
+    reduce_with(
+        sys,
+        opts.order,
+        opts.zero_tol,
+        BoundKind::TailSum,
+        Algorithm::HankelNorm,
+        reduce_stable,
+    )
 }
 
 #[cfg(test)]
@@ -324,12 +358,15 @@ mod tests {
     fn random_sys(seed: u64, n: usize, m: usize, p: usize) -> Ss {
         let mut r = rng(seed);
         let a = random_stable(&mut r, n);
-        Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m)).unwrap()
+        Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m))
+            .unwrap()
     }
 
     #[test]
     fn hankel_error_is_sigma_r_plus_1_and_bound_holds() {
-        for (seed, n, m, p, r) in [(1, 6, 1, 1, 2), (2, 7, 2, 2, 3), (3, 8, 1, 3, 4), (4, 6, 3, 1, 1)] {
+        for (seed, n, m, p, r) in
+            [(1, 6, 1, 1, 2), (2, 7, 2, 2, 3), (3, 8, 1, 3, 4), (4, 6, 3, 1, 1)]
+        {
             let g = random_sys(seed, n, m, p);
             let red = hankel_norm_approximation(&g, &HankelOptions::order(r)).unwrap();
             assert_eq!(red.order, r);
@@ -341,7 +378,11 @@ mod tests {
             let he = crate::hsvd(&e, 0.0).unwrap().values[0];
             assert!((he - sigma).abs() < 1e-8 * red.hsv[0], "seed {seed}: {he} vs {sigma}");
             let hinf = hinfnorm(&e, 0.0).unwrap().norm;
-            assert!(hinf <= red.error_bound * (1.0 + 1e-9), "seed {seed}: {hinf} > {}", red.error_bound);
+            assert!(
+                hinf <= red.error_bound * (1.0 + 1e-9),
+                "seed {seed}: {hinf} > {}",
+                red.error_bound
+            );
             assert!(hinf >= sigma * (1.0 - 1e-9));
         }
     }
@@ -353,7 +394,7 @@ mod tests {
         let h = crate::hsvd(&g, 0.0).unwrap();
         let (a, b, c) = balanced(&g, &h, 6).unwrap();
         let d = g.d().to_owned();
-        let (ah, bh, ch, dh, _, _) = dilation(&a, &b, &c, &d, &h.values, 2, 1).unwrap();
+        let (ah, bh, ch, dh, _, _) = dilation(&a, &b, &c, &d, &h.values, 2, 1, true).unwrap();
         let ghat = Ss::new(ah, bh, ch, dh).unwrap();
         let e = difference(&g, &ghat).unwrap();
         let w = statespace::freq::logspace(-2.0, 2.0, 25);
@@ -369,7 +410,8 @@ mod tests {
         let g = random_sys(6, 5, 2, 2);
         let h = crate::hsvd(&g, 0.0).unwrap();
         let (a, b, c) = balanced(&g, &h, 5).unwrap();
-        let (ah, bh, ch, _, gamma, _) = dilation(&a, &b, &c, &g.d().to_owned(), &h.values, 4, 1).unwrap();
+        let (ah, bh, ch, _, gamma, _) =
+            dilation(&a, &b, &c, &g.d().to_owned(), &h.values, 4, 1, true).unwrap();
         let wc = riccati::gram_c(ah.as_ref(), bh.as_ref()).unwrap().x;
         let wo = riccati::gram_o(ah.as_ref(), ch.as_ref()).unwrap().x;
         assert!(gamma.iter().all(|&g| g > 0.0));
@@ -382,7 +424,8 @@ mod tests {
     fn zeroth_order_d_meets_the_bound() {
         for seed in 10..14 {
             let f = random_sys(seed, 5, 2, 2);
-            let f = Ss::new(f.a().to_owned(), f.b().to_owned(), f.c().to_owned(), Mat::zeros(2, 2)).unwrap();
+            let f = Ss::new(f.a().to_owned(), f.b().to_owned(), f.c().to_owned(), Mat::zeros(2, 2))
+                .unwrap();
             let (df, _) = zeroth_order_d(&f).unwrap();
             let h = crate::hsvd(&f, 0.0).unwrap();
             let bound = crate::order::error_bound(&h.values, 0, BoundKind::TailSum);

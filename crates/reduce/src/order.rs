@@ -185,7 +185,8 @@ pub fn select_order(
             let mut best = (top, f64::NEG_INFINITY);
             for r in 1..=top {
                 let next = hsv.get(r).copied().unwrap_or(0.0);
-                let ratio = if r >= nmin || next <= 0.0 { f64::INFINITY } else { hsv[r - 1] / next };
+                let ratio =
+                    if r >= nmin || next <= 0.0 { f64::INFINITY } else { hsv[r - 1] / next };
                 if ratio > best.1 {
                     best = (r, ratio);
                 }
@@ -252,16 +253,20 @@ mod tests {
     #[test]
     fn largest_gap() {
         let hsv = [10.0, 9.0, 0.5, 0.4, 0.3];
-        let c = select_order(&hsv, 5, Order::LargestGap { max_order: 4 }, BoundKind::TailSum).unwrap();
+        let c =
+            select_order(&hsv, 5, Order::LargestGap { max_order: 4 }, BoundKind::TailSum).unwrap();
         assert_eq!(c.order, 2);
-        let c = select_order(&hsv, 5, Order::LargestGap { max_order: 5 }, BoundKind::TailSum).unwrap();
+        let c =
+            select_order(&hsv, 5, Order::LargestGap { max_order: 5 }, BoundKind::TailSum).unwrap();
         assert_eq!(c.order, 5);
     }
 
     #[test]
     fn bad_options() {
         let hsv = [1.0];
-        for o in [Order::Tolerance(-1.0), Order::Tolerance(f64::NAN), Order::LargestGap { max_order: 0 }] {
+        for o in
+            [Order::Tolerance(-1.0), Order::Tolerance(f64::NAN), Order::LargestGap { max_order: 0 }]
+        {
             assert!(matches!(
                 select_order(&hsv, 1, o, BoundKind::TailSum),
                 Err(ReduceError::InvalidOption { .. })

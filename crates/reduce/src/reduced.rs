@@ -101,7 +101,11 @@ pub(crate) fn reduce_with(
     zero_tol: f64,
     kind: BoundKind,
     method: Algorithm,
-    reduce_stable: impl FnOnce(&Ss, &HankelSingularValues, usize) -> Result<StableReduction, ReduceError>,
+    reduce_stable: impl FnOnce(
+        &Ss,
+        &HankelSingularValues,
+        usize,
+    ) -> Result<StableReduction, ReduceError>,
 ) -> Result<Reduced, ReduceError> {
     let n = sys.nstates();
     let parts = split_abc(sys.a(), sys.b(), sys.c(), sys.time())?;

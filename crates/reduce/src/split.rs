@@ -165,8 +165,7 @@ pub(crate) fn split_abc(
 pub fn stable_antistable(sys: &Ss) -> Result<Split, ReduceError> {
     let p = split_abc(sys.a(), sys.b(), sys.c(), sys.time())?;
     let stable = sys.rebuild(p.as_, p.bs, p.cs, sys.d().to_owned())?;
-    let antistable =
-        sys.rebuild(p.au, p.bu, p.cu, Mat::zeros(sys.noutputs(), sys.ninputs()))?;
+    let antistable = sys.rebuild(p.au, p.bu, p.cu, Mat::zeros(sys.noutputs(), sys.ninputs()))?;
     Ok(Split {
         stable,
         antistable,
@@ -202,8 +201,13 @@ mod tests {
     fn sum_of_parts_is_the_system() {
         let mut r = rng(11);
         let a = with_spectrum(&mut r, &[-1.0, 2.0, -3.0, 0.5], &[(-0.5, 2.0), (1.0, 1.0)]);
-        let g = Ss::new(a, random_mat(&mut r, 8, 2), random_mat(&mut r, 3, 8), random_mat(&mut r, 3, 2))
-            .unwrap();
+        let g = Ss::new(
+            a,
+            random_mat(&mut r, 8, 2),
+            random_mat(&mut r, 3, 8),
+            random_mat(&mut r, 3, 2),
+        )
+        .unwrap();
         let s = stable_antistable(&g).unwrap();
         assert_eq!(s.stable.nstates(), 4);
         assert_eq!(s.antistable.nstates(), 4);
@@ -218,7 +222,8 @@ mod tests {
     #[test]
     fn discrete_split() {
         let a = mat![[0.5, 1.0], [0.0, 2.0]];
-        let g = Ss::new_discrete(a, mat![[1.0], [1.0]], mat![[1.0, 1.0]], mat![[0.0]], 1.0).unwrap();
+        let g =
+            Ss::new_discrete(a, mat![[1.0], [1.0]], mat![[1.0, 1.0]], mat![[0.0]], 1.0).unwrap();
         let s = stable_antistable(&g).unwrap();
         assert_eq!((s.stable.nstates(), s.antistable.nstates()), (1, 1));
         let sum = parallel(&s.stable, &s.antistable).unwrap();
@@ -227,8 +232,13 @@ mod tests {
 
     #[test]
     fn boundary_pole_is_an_error() {
-        let g = Ss::new(mat![[0.0, 1.0], [-1.0, 0.0]], mat![[0.0], [1.0]], mat![[1.0, 0.0]], mat![[0.0]])
-            .unwrap();
+        let g = Ss::new(
+            mat![[0.0, 1.0], [-1.0, 0.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
         assert!(matches!(stable_antistable(&g), Err(ReduceError::BoundaryPole { .. })));
     }
 

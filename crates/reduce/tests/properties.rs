@@ -7,7 +7,10 @@
 use faer::Mat;
 use proptest::prelude::*;
 use reduce::controller::{ControllerMethod, reduce_controller};
-use reduce::{BalredOptions, HankelOptions, Method, Order, Projection, balanced_truncation, hankel_norm_approximation, hsvd};
+use reduce::{
+    BalredOptions, HankelOptions, Method, Order, Projection, balanced_truncation,
+    hankel_norm_approximation, hsvd,
+};
 use statespace::Ss;
 use statespace::interconnect::difference;
 use statespace::norm::hinfnorm;
@@ -16,7 +19,8 @@ use testkit::strategies::{random_mat, random_stable, rng, with_spectrum};
 fn random_sys(seed: u64, n: usize, m: usize, p: usize) -> Ss {
     let mut r = rng(seed);
     let a = random_stable(&mut r, n);
-    Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m)).unwrap()
+    Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m))
+        .unwrap()
 }
 
 fn err(g: &Ss, h: &Ss) -> f64 {
@@ -91,7 +95,8 @@ fn tenth_order_controller_to_fourth_order() {
         &[-0.5, -2.0, -40.0, -80.0],
         &[(-0.3, 3.0), (-1.0, 10.0), (-60.0, 30.0)],
     );
-    let k = Ss::new(a, random_mat(&mut r, 10, 1), random_mat(&mut r, 1, 10), Mat::zeros(1, 1)).unwrap();
+    let k =
+        Ss::new(a, random_mat(&mut r, 10, 1), random_mat(&mut r, 1, 10), Mat::zeros(1, 1)).unwrap();
     let red = hankel_norm_approximation(&k, &HankelOptions::order(4)).unwrap();
     assert_eq!(red.order, 4);
     let e = err(&k, &red.system);
@@ -110,12 +115,15 @@ fn tenth_order_controller_to_fourth_order() {
     let pc = Mat::from_fn(3, 3, |i, j| if i != 1 { gc[(0, j)] } else { 0.0 });
     let pd = faer::mat![[1.0, 0.0], [0.0, 1.0], [1.0, 0.0]];
     let p = Ss::new(ga, pb, pc, pd).unwrap();
-    let cr = reduce_controller(&p, &k, 1, 1, &ControllerMethod::HankelNorm(HankelOptions::order(4))).unwrap();
+    let cr =
+        reduce_controller(&p, &k, 1, 1, &ControllerMethod::HankelNorm(HankelOptions::order(4)))
+            .unwrap();
     assert!(cr.closed_loop_stable);
     assert!(cr.full_norm.is_finite() && cr.reduced_norm.is_finite());
     assert_eq!(cr.reduced.order, 4);
     // Small-gain loop: the closed-loop change is bounded by the controller error's effect.
     assert!(cr.relative_change.abs() < 1.0);
-    let bt = reduce_controller(&p, &k, 1, 1, &ControllerMethod::Balanced(BalredOptions::order(4))).unwrap();
+    let bt = reduce_controller(&p, &k, 1, 1, &ControllerMethod::Balanced(BalredOptions::order(4)))
+        .unwrap();
     assert!(bt.closed_loop_stable);
 }

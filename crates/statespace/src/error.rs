@@ -33,7 +33,9 @@ pub enum SsError {
     NotInvertible(String),
     /// A transfer function that is not proper (numerator degree above denominator degree)
     /// cannot be realised in state space.
-    #[error("transfer function {row},{col} is improper: numerator degree {num_degree} > denominator degree {den_degree}")]
+    #[error(
+        "transfer function {row},{col} is improper: numerator degree {num_degree} > denominator degree {den_degree}"
+    )]
     Improper {
         /// Output index.
         row: usize,

@@ -8,7 +8,9 @@
 //! * [`analysis`] — poles, transmission zeros, DC gain, stability, controllability and
 //!   observability.
 //! * [`freq`] — frequency response on a grid through one Hessenberg reduction.
-//! * [`time`] — step, impulse and `lsim` by exact zero-order-hold discretization; `c2d`/`d2c`.
+//! * [`time`] — step, impulse and `lsim` by exact zero-/first-order-hold discretization;
+//!   `c2d`/`d2c`, step metrics, test signals.
+//! * [`norm`] — H∞ norm (Bruinsma–Steinbuch) and H2 norm.
 //!
 //! Architecture invariant: `statespace` never prints and never touches the file system.
 //! Tolerances live in [`tol`]; errors are [`SsError`].
@@ -29,5 +31,12 @@ pub mod tol;
 #[cfg(feature = "nalgebra")]
 pub mod interop;
 
+pub use convert::{ss_to_tf, tf_to_ss};
 pub use error::SsError;
+pub use interconnect::{
+    FeedbackSign, connect, feedback, lft_lower, lft_upper, parallel, series, star,
+};
+pub use minreal::{Minreal, minreal};
 pub use model::{Ss, Time};
+pub use poly::Poly;
+pub use tf::Tf;

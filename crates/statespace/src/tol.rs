@@ -48,7 +48,6 @@ pub const STEP_MATCH: f64 = 1e-12;
 /// stable mode has decayed to `exp(−SETTLE_DECAY_TIME_CONSTANTS)` (≈ 0.05 % for 7.6 time constants).
 pub const SETTLE_DECAY_TIME_CONSTANTS: f64 = 7.6;
 
-
 /// Leading coefficients of a polynomial sum or difference whose magnitude is at most
 /// `POLY_CANCEL · max(‖p‖∞, ‖q‖∞)` are dropped: one floating-point addition is exact up to
 /// `ε·max(|a|, |b|)`, so a result this small is indistinguishable from exact cancellation

@@ -193,10 +193,9 @@ pub fn hinfsyn(p: &HinfProblem<'_>, opts: &HinfOptions) -> Result<HinfSolution> 
     plant::check_stabilizable_detectable(&parts)?;
     match opts.method {
         HinfMethod::Riccati => riccati_method(p, &parts, opts, rel_tol, max_iter),
-        HinfMethod::Lmi => Err(SynthError::InvalidArgument {
-            what: "method",
-            detail: "the LMI method is not built yet".into(),
-        }),
+        HinfMethod::Lmi => {
+            crate::hinf_lmi::lmi_method(p, &parts, opts.gamma_range, rel_tol, max_iter)
+        }
     }
 }
 

@@ -29,7 +29,7 @@ use faer::{Mat, MatRef, Side};
 use riccati::{CareOptions, RiccatiError, care_hamiltonian};
 
 use crate::error::Result;
-use crate::plant::{Controller, Parts};
+use crate::plant::{Controller, Parts, frob};
 use crate::tol;
 
 /// Why a value of `γ` is not achievable (as far as the two-Riccati test can tell).
@@ -234,17 +234,20 @@ pub(crate) fn test_gamma(p: &Parts, gamma: f64, d11_bound: f64, opts: &CareOptio
         Err(detail) => return Ok(Test::Infeasible(Infeasibility::YNoStabilizingSolution { detail })),
     };
     let (x, y) = (xs.x, ys.x);
+    let fa = frob(p.a.as_ref());
     let ex = eig_sym(x.as_ref())?;
     let xnorm = ex.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    let xscale = typical_magnitude(frob(p.c1.as_ref()), fa, frob(bb.as_ref()));
     if let Some(&lmin) = ex.first()
-        && lmin < -tol::PSD_REL * xnorm
+        && lmin < -tol::PSD_REL * xnorm.max(xscale)
     {
         return Ok(Test::Infeasible(Infeasibility::XIndefinite { min_eigenvalue: lmin }));
     }
     let ey = eig_sym(y.as_ref())?;
     let ynorm = ey.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    let yscale = typical_magnitude(frob(p.b1.as_ref()), fa, frob(cc.as_ref()));
     if let Some(&lmin) = ey.first()
-        && lmin < -tol::PSD_REL * ynorm
+        && lmin < -tol::PSD_REL * ynorm.max(yscale)
     {
         return Ok(Test::Infeasible(Infeasibility::YIndefinite { min_eigenvalue: lmin }));
     }
@@ -267,6 +270,15 @@ pub(crate) fn test_gamma(p: &Parts, gamma: f64, d11_bound: f64, opts: &CareOptio
         f,
         l,
     })))
+}
+
+/// The magnitude a Riccati solution of this data has when it is not zero: `‖C‖²/‖A‖` (the
+/// Lyapunov balance `AᵀX + XA ≈ −CᵀC`) or `‖C‖/‖B‖` (the quadratic balance `XBBᵀX ≈ CᵀC`),
+/// whichever is smaller, i.e. `‖C‖² / max(‖A‖, ‖B‖‖C‖)`. A solution that is zero in exact
+/// arithmetic is computed as noise of `ε` times this size, which the PSD test must accept.
+fn typical_magnitude(c: f64, a: f64, b: f64) -> f64 {
+    let den = a.max(b * c);
+    if den > 0.0 { c * c / den } else { 0.0 }
 }
 
 /// `ρ(XY)` for `X, Y ⪰ 0`: the eigenvalues of `XY` are those of `Y^{1/2} X Y^{1/2}`; computed

@@ -18,6 +18,7 @@ pub mod error;
 mod h2;
 mod hinf;
 mod hinf_glover_doyle;
+mod hinf_lmi;
 mod mixsyn;
 mod plant;
 pub mod tol;

@@ -23,9 +23,12 @@ pub const JW_ZERO_REL: f64 = 1e-8;
 /// zero computation.
 pub const JW_ZERO_ABS: f64 = 1e4 * EPS;
 
-/// `X∞ ⪰ 0` (and `Y∞ ⪰ 0`) holds when `λ_min(X) ≥ −PSD_REL · ‖X‖₂`. Riccati solutions near
-/// the optimal `γ` are accurate to about `κ·ε` with `κ` up to 10⁶–10⁷, so 10⁻⁹ separates
-/// rounding noise from a genuinely indefinite solution.
+/// `X∞ ⪰ 0` (and `Y∞ ⪰ 0`) holds when `λ_min(X) ≥ −PSD_REL · max(‖X‖₂, x₀)`, where
+/// `x₀ = ‖C1‖_F² / max(‖A‖_F, ‖B‖_F‖C1‖_F)` is the size a nonzero solution of this data has
+/// (for `Y∞`: `‖B1‖_F² / max(‖A‖_F, ‖C‖_F‖B1‖_F)`), so that a solution that is zero in exact
+/// arithmetic (e.g. `D12` square) passes. Riccati solutions near the optimal `γ` are accurate
+/// to about `κ·ε` with `κ` up to 10⁶–10⁷, so 10⁻⁹ separates rounding noise from a genuinely
+/// indefinite solution.
 pub const PSD_REL: f64 = 1e-9;
 
 /// Spectral-radius coupling test: feasible only if `ρ(X∞Y∞) < (1 − RHO_MARGIN)·γ²`. The
@@ -77,3 +80,22 @@ pub const D11_ZERO: f64 = 100.0 * EPS;
 /// A square matrix to be inverted (loop shift `I + D_K D22`, `I − γ⁻²Y∞X∞`) is singular when
 /// its reciprocal 1-norm condition number is `≤ SINGULAR_RCOND · n · ε`.
 pub const SINGULAR_RCOND: f64 = 10.0;
+
+/// Feasibility and gap tolerances of clarabel in the LMI method (its defaults are 10⁻⁸):
+/// the LMIs are then satisfied to about this size relative to the data.
+pub const LMI_SOLVER_TOL: f64 = 1e-9;
+
+/// Null-space bases `ker [B2ᵀ D12ᵀ]`, `ker [C2 D21]` of the LMI method keep the singular
+/// directions with `σ ≤ LMI_NULLSPACE · σ_max` (√ε, as the rank test of [`D_RANK`]).
+pub const LMI_NULLSPACE: f64 = 1.490_116_119_384_765_6e-8;
+
+/// The LMI variables are bounded, `R, S ⪯ LMI_BOUND · s · I` with `s` the sum of the
+/// Frobenius norms of the plant's blocks plus one: near the optimal `γ` the LMI solutions
+/// grow without bound and interior-point iterations stall; 10⁶ leaves the optimum unchanged
+/// to the bisection tolerance on well-scaled plants.
+pub const LMI_BOUND: f64 = 1e6;
+
+/// Weight of `‖Θ‖₂` (relative to `1/(LMI_BOUND·s)`) in the controller SDP, which maximizes the
+/// strictness of the closed-loop bounded-real inequality: a small penalty keeps the
+/// controller matrices from growing along directions that do not improve strictness.
+pub const LMI_CONTROLLER_REG: f64 = 1e-3;

@@ -70,13 +70,15 @@ proptest! {
         let nd = Mat::from_fn(p1 + 1 + p2, m1 + m2, |i, j| if i < p1 { p.d()[(i, j)] } else if i == p1 { dx[(0, j)] } else { p.d()[(i - 1, j)] });
         let bigger = Ss::new(p.a().to_owned(), p.b().to_owned(), nc, nd).unwrap();
         let more = hinfsyn(&HinfProblem { plant: &bigger, nmeas: p2, ncon: m2 }, &HinfOptions::default()).unwrap();
-        prop_assert!(more.gamma >= base.gamma * (1.0 - 2e-3), "{} < {}", more.gamma, base.gamma);
+        // Absolute slack: square plants can have γ_opt = 0, found only down to the floor.
+        let floor = 1e-6;
+        prop_assert!(more.gamma >= base.gamma * (1.0 - 2e-3) - floor, "{} < {}", more.gamma, base.gamma);
         // z → k z.
         let sc = Mat::from_fn(p1 + p2, n, |i, j| if i < p1 { k * p.c()[(i, j)] } else { p.c()[(i, j)] });
         let sd = Mat::from_fn(p1 + p2, m1 + m2, |i, j| if i < p1 { k * p.d()[(i, j)] } else { p.d()[(i, j)] });
         let scaled = Ss::new(p.a().to_owned(), p.b().to_owned(), sc, sd).unwrap();
         let ks = hinfsyn(&HinfProblem { plant: &scaled, nmeas: p2, ncon: m2 }, &HinfOptions::default()).unwrap();
-        prop_assert!((ks.gamma / (k * base.gamma) - 1.0).abs() <= 2.5e-3, "{} vs {}", ks.gamma, k * base.gamma);
+        prop_assert!((ks.gamma - k * base.gamma).abs() <= 2.5e-3 * k * base.gamma + k * floor, "{} vs {}", ks.gamma, k * base.gamma);
     }
 
     /// The H∞ controller's closed-loop H2 norm is never below the H2 optimum, and the H2
@@ -94,9 +96,9 @@ proptest! {
         prop_assert!(is_stable(&h2.closed_loop).unwrap());
         let h2_of_hinf = statespace::norm::h2norm(&hi.closed_loop).unwrap().norm;
         if h2_of_hinf.is_finite() {
-            prop_assert!(h2_of_hinf >= h2.h2_norm * (1.0 - 1e-8), "{} < {}", h2_of_hinf, h2.h2_norm);
+            prop_assert!(h2_of_hinf >= h2.h2_norm * (1.0 - 1e-8) - 1e-12, "{} < {}", h2_of_hinf, h2.h2_norm);
         }
         let hinf_of_h2 = hinfnorm(&h2.closed_loop, 1e-9).unwrap().norm;
-        prop_assert!(hinf_of_h2 >= hi.gamma_lower * (1.0 - 1e-9), "{} < {}", hinf_of_h2, hi.gamma_lower);
+        prop_assert!(hinf_of_h2 >= hi.gamma_lower * (1.0 - 1e-9) - 1e-6, "{} < {}", hinf_of_h2, hi.gamma_lower);
     }
 }

@@ -15,7 +15,9 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus as ClarabelStatus, SupportedConeT,
 };
-use faer::{Mat, MatRef, c64};
+#[cfg(test)]
+use faer::Mat;
+use faer::{MatRef, c64};
 
 /// An SDP under construction.
 pub(crate) struct SdpBuilder {
@@ -42,7 +44,6 @@ pub(crate) enum SdpOutcome {
 /// Primal solution and status of one SDP.
 pub(crate) struct SdpSolution {
     pub(crate) z: Vec<f64>,
-    pub(crate) objective: f64,
     pub(crate) outcome: SdpOutcome,
 }
 
@@ -91,8 +92,13 @@ impl SdpBuilder {
     /// `F₀ + Σ z_{k} Fₖ ⪰ 0` for Hermitian n×n `F₀` (`None` = 0) and `coeffs = [(k, Fₖ)]`.
     /// Kept real n×n when every matrix is real, embedded as 2n×2n otherwise; a real 1×1 LMI
     /// becomes a nonnegativity constraint.
-    pub(crate) fn add_lmi(&mut self, f0: Option<MatRef<'_, c64>>, coeffs: &[(usize, MatRef<'_, c64>)]) {
-        let Some(n) = f0.map(|f| f.nrows()).or_else(|| coeffs.first().map(|(_, f)| f.nrows())) else {
+    pub(crate) fn add_lmi(
+        &mut self,
+        f0: Option<MatRef<'_, c64>>,
+        coeffs: &[(usize, MatRef<'_, c64>)],
+    ) {
+        let Some(n) = f0.map(|f| f.nrows()).or_else(|| coeffs.first().map(|(_, f)| f.nrows()))
+        else {
             return;
         };
         let real = f0.is_none_or(is_real) && coeffs.iter().all(|(_, f)| is_real(*f));
@@ -160,12 +166,12 @@ impl SdpBuilder {
             }
             _ => SdpOutcome::Failed(F::NumericalError),
         };
-        Ok(SdpSolution { z: sol.x.clone(), objective: sol.obj_val, outcome })
+        Ok(SdpSolution { z: sol.x.clone(), outcome })
     }
 }
 
-/// A Hermitian matrix from a real-valued closure (for tests and builders).
-#[allow(dead_code)]
+/// A Hermitian matrix from a real-valued closure.
+#[cfg(test)]
 pub(crate) fn real_mat(n: usize, f: impl Fn(usize, usize) -> f64) -> Mat<c64> {
     Mat::from_fn(n, n, |i, j| c64::new(f(i, j), 0.0))
 }
@@ -199,7 +205,8 @@ mod tests {
         b.add_nonnegative(&[(1, -1.0)], 0.25);
         b.add_nonnegative(&[(0, 1.0)], 0.0);
         let sol = b.solve(&[1.0, 0.0]).unwrap();
+        assert_eq!(sol.outcome, SdpOutcome::Solved);
         assert!((sol.z[0] - 0.75).abs() < 1e-7);
-        assert!((sol.objective - 0.75).abs() < 1e-7);
+        assert!((sol.z[1] - 0.25).abs() < 1e-7);
     }
 }

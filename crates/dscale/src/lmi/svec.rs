@@ -82,9 +82,9 @@ mod tests {
             c64::new([[0.5, -1.0], [-1.0, 2.0]][i][j], [[0.0, -2.0], [2.0, 0.0]][i][j])
         });
         // tr(A B) for Hermitian A, B is real; the embedding doubles it.
-        let tr = (0..2).flat_map(|i| (0..2).map(move |j| (i, j))).fold(0.0, |acc, (i, j)| {
-            acc + (a[(i, j)] * b[(j, i)]).re
-        });
+        let tr = (0..2)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .fold(0.0, |acc, (i, j)| acc + (a[(i, j)] * b[(j, i)]).re);
         let va = svec_sparse(a.as_ref(), false);
         let vb = svec_sparse(b.as_ref(), false);
         let mut dense_b = vec![0.0; triangle_len(4)];

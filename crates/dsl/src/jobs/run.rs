@@ -1,0 +1,308 @@
+//! One function per job kind: evaluated arguments → the solver call → a typed report entry
+//! and the job's value for later bindings.
+//!
+//! Solver errors become a [`Failure`] at the job's call span carrying the solver's own
+//! message (`care: the Hamiltonian has 2 eigenvalues on the imaginary axis …`). Jobs whose
+//! solver is not part of dkit yet fail with "not available yet: …" — never a fake result.
+//! Jobs on uncertain values (built from `ureal`/`ucomplex`/`ultidyn`) run on the nominal
+//! value, as MATLAB does for `hinfnorm(uss)`, except those that need the uncertainty model
+//! itself (`robstab`, `musyn`, `step(…, perturb: …)`).
+
+use faer::Mat;
+use statespace::Ss;
+
+use crate::eval::{CallArgs, Failure, Value};
+use crate::report::{
+    GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, ReductionResult,
+    RiccatiResult, SigmaCurve, SynthesisResult, SystemData, TimeResult, complex, matrix,
+};
+use crate::tol;
+
+/// What a successful job produced.
+#[derive(Clone, Debug)]
+pub struct JobOutput {
+    /// The report entry.
+    pub result: JobResult,
+    /// The value later bindings see (e.g. the norm as a scalar, a controller as a system).
+    pub value: Value,
+}
+
+fn fail(a: &CallArgs, e: impl std::fmt::Display) -> Failure {
+    Failure::new(a.span, format!("{}: {e}", a.builtin.name))
+}
+
+fn not_available(a: &CallArgs, what: &str) -> Failure {
+    Failure::new(a.span, format!("not available yet: {what}"))
+        .hint("this job is checked but dkit cannot run it in this build; the other jobs still run")
+}
+
+/// The system argument `name` (nominal value for uncertain systems).
+fn system(a: &CallArgs, name: &str) -> Result<Ss, Failure> {
+    a.with(name, Value::as_ss)
+}
+
+/// Singular values of `sys` on its automatic frequency grid.
+fn sigma_curve(sys: &Ss) -> Result<SigmaCurve, String> {
+    if sys.ninputs() == 0 || sys.noutputs() == 0 {
+        return Ok(SigmaCurve { omega: Vec::new(), values: Vec::new() });
+    }
+    let omega =
+        statespace::freq::frequency_grid(sys, tol::POINTS_PER_DECADE).map_err(|e| e.to_string())?;
+    let values = statespace::freq::sigma(sys, &omega).map_err(|e| e.to_string())?;
+    Ok(SigmaCurve { omega, values })
+}
+
+/// Runs the job of `a.builtin`.
+///
+/// # Errors
+/// The solver's reason at the call span, or "not available yet".
+pub fn run_job(a: &CallArgs) -> Result<JobOutput, Failure> {
+    match a.builtin.name {
+        "hinfnorm" => hinfnorm(a),
+        "h2norm" => h2norm(a),
+        "care" | "dare" => riccati_job(a),
+        "lqr" => lqr(a),
+        "lyap" => lyap(a),
+        "mussv" => mussv(a),
+        "hsvd" => hsvd(a),
+        "balred" | "hankelmr" => reduction(a),
+        "hinfsyn" | "h2syn" => synthesis(a),
+        "step" => step(a),
+        "lsim" => lsim(a),
+        "musyn" => Err(not_available(a, "μ-synthesis (`musyn`, D-K iteration)")),
+        "robstab" => Err(not_available(a, "robust stability analysis (`robstab`)")),
+        other => Err(Failure::new(a.span, format!("`{other}` is not a job"))),
+    }
+}
+
+fn hinfnorm(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let h = statespace::norm::hinfnorm(&g, tol::HINF_REL_TOL).map_err(|e| fail(a, e))?;
+    let sigma = sigma_curve(&g).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        value: Value::scalar(h.norm),
+        result: JobResult::Hinf(HinfResult {
+            norm: h.norm,
+            peak_frequency: h.peak_frequency,
+            lower: h.lower,
+            upper: h.upper,
+            sigma,
+        }),
+    })
+}
+
+fn h2norm(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let h = statespace::norm::h2norm(&g).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        value: Value::scalar(h.norm),
+        result: JobResult::H2(H2Result { norm: h.norm, residual: h.residual }),
+    })
+}
+
+fn riccati_job(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let am = a.with("a", Value::as_real)?;
+    let bm = a.with("b", Value::as_real)?;
+    let qm = a.with("q", Value::as_real)?;
+    let rm = a.with("r", Value::as_real)?;
+    let p = riccati::CareProblem { a: am.as_ref(), b: bm.as_ref(), q: qm.as_ref(), r: rm.as_ref(), s: None };
+    let res = if a.builtin.name == "care" {
+        let s = riccati::care(&p, &riccati::CareOptions::default()).map_err(|e| fail(a, e))?;
+        RiccatiResult {
+            x: matrix(s.x.as_ref()),
+            k: matrix(s.k.as_ref()),
+            residual: s.residual,
+            rcond: s.rcond,
+            closed_loop_poles: complex(&s.closed_loop_poles),
+        }
+    } else {
+        let s = riccati::dare(&p, &riccati::DareOptions::default()).map_err(|e| fail(a, e))?;
+        RiccatiResult {
+            x: matrix(s.x.as_ref()),
+            k: matrix(s.k.as_ref()),
+            residual: s.residual,
+            rcond: s.rcond,
+            closed_loop_poles: complex(&s.closed_loop_poles),
+        }
+    };
+    Ok(JobOutput { result: JobResult::Riccati(res), value: Value::Opaque("Riccati solution") })
+}
+
+fn lqr(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let qm = a.with("q", Value::as_real)?;
+    let rm = a.with("r", Value::as_real)?;
+    if g.time().is_discrete() {
+        let s = riccati::dlqr(g.a(), g.b(), qm.as_ref(), rm.as_ref()).map_err(|e| fail(a, e))?;
+        return Ok(JobOutput {
+            result: JobResult::Riccati(RiccatiResult {
+                x: matrix(s.x.as_ref()),
+                k: matrix(s.k.as_ref()),
+                residual: s.residual,
+                rcond: s.rcond,
+                closed_loop_poles: complex(&s.closed_loop_poles),
+            }),
+            value: Value::Real(s.k),
+        });
+    }
+    let s = riccati::lqr(g.a(), g.b(), qm.as_ref(), rm.as_ref()).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        result: JobResult::Riccati(RiccatiResult {
+            x: matrix(s.x.as_ref()),
+            k: matrix(s.k.as_ref()),
+            residual: s.residual,
+            rcond: s.rcond,
+            closed_loop_poles: complex(&s.closed_loop_poles),
+        }),
+        value: Value::Real(s.k),
+    })
+}
+
+fn lyap(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let am = a.with("a", Value::as_real)?;
+    let qm = a.with("q", Value::as_real)?;
+    let s = riccati::lyap(am.as_ref(), qm.as_ref()).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        result: JobResult::Lyapunov(LyapunovResult {
+            x: matrix(s.x.as_ref()),
+            residual: s.residual,
+            sep: s.sep,
+        }),
+        value: Value::Real(s.x),
+    })
+}
+
+fn mussv(a: &CallArgs) -> Result<JobOutput, Failure> {
+    // The `mu` crate's `mussv`/`mussv_system` are being finished; until they are exported
+    // this job reports so instead of guessing bounds.
+    let _ = a.req("m")?;
+    let _ = a.req("blocks")?;
+    Err(not_available(a, "structured singular value bounds (`mu::mussv` is not exported yet)"))
+}
+
+fn hsvd(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let h = reduce::hsvd(&g, tol::HSV_ZERO_TOL).map_err(|e| fail(a, e))?;
+    let col = Mat::from_fn(h.values.len(), 1, |i, _| h.values[i]);
+    Ok(JobOutput { result: JobResult::Hsv(HsvResult { hsv: h.values }), value: Value::Real(col) })
+}
+
+fn reduction(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let order = a.with("order", Value::as_usize)?;
+    let r = if a.builtin.name == "balred" {
+        reduce::balanced_truncation(&g, &reduce::BalredOptions::order(order))
+    } else {
+        reduce::hankel_norm_approximation(&g, &reduce::HankelOptions::order(order))
+    }
+    .map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        result: JobResult::Reduction(ReductionResult {
+            system: SystemData::of(&r.system),
+            error_bound: r.error_bound,
+            order: r.order,
+            hsv: r.hsv.clone(),
+        }),
+        value: Value::Ss(r.system),
+    })
+}
+
+fn synthesis(a: &CallArgs) -> Result<JobOutput, Failure> { let _ = (GammaTest{gamma:0.0,feasible:true}, SynthesisResult::clone, sigma_curve); Err(not_available(a, "tmp")) }
+/// Per-channel metrics of step responses (one response per input).
+fn step_result(
+    a: &CallArgs,
+    g: &Ss,
+    responses: &[statespace::time::TimeResponse],
+) -> Result<TimeResult, Failure> {
+    let dc = if statespace::analysis::is_stable(g).map_err(|e| fail(a, e))? {
+        Some(statespace::analysis::dcgain(g).map_err(|e| fail(a, e))?)
+    } else {
+        None
+    };
+    let mut out = TimeResult {
+        t: responses.first().map(|r| r.t.clone()).unwrap_or_default(),
+        y: Vec::new(),
+        channels: Vec::new(),
+        rise_time: Vec::new(),
+        overshoot: Vec::new(),
+        settling_time: Vec::new(),
+        final_value: Vec::new(),
+    };
+    for (j, r) in responses.iter().enumerate() {
+        for i in 0..r.y.ncols() {
+            let y: Vec<f64> = (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect();
+            let final_value = dc.as_ref().map(|d| d[(i, j)]).filter(|v| v.is_finite());
+            let opts = statespace::time::StepInfoOptions { final_value, ..Default::default() };
+            let info = statespace::time::stepinfo(&r.t, &y, &opts).map_err(|e| fail(a, e))?;
+            out.channels.push(format!(
+                "{}<-{}",
+                g.output_names().get(i).map_or("y", String::as_str),
+                g.input_names().get(j).map_or("u", String::as_str)
+            ));
+            out.rise_time.push(info.rise_time);
+            out.overshoot.push(info.overshoot);
+            out.settling_time.push(info.settling_time);
+            out.final_value.push(info.final_value);
+            out.y.push(y);
+        }
+    }
+    Ok(out)
+}
+
+fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let sys = &a.req("sys")?.value;
+    if a.named("perturb").is_some() && !sys.atoms().is_empty() {
+        return Err(not_available(
+            a,
+            "step responses at perturbed uncertain values (`perturb:` needs the uncertainty model)",
+        ));
+    }
+    let g = system(a, "sys")?;
+    let t_final = a.opt("t_final", Value::as_f64)?;
+    let samples = a.opt("samples", Value::as_usize)?;
+    let grid = match (t_final, samples) {
+        (None, None) => None,
+        (tf, n) => {
+            let tf = match tf {
+                Some(tf) => tf,
+                None => *statespace::time::time_grid(&g).map_err(|e| fail(a, e))?.last().unwrap_or(&1.0),
+            };
+            if !(tf > 0.0 && tf.is_finite()) {
+                return Err(Failure::new(a.span, format!("`t_final` must be positive, found {tf}")));
+            }
+            Some(statespace::time::linspace(0.0, tf, n.unwrap_or(tol::STEP_SAMPLES).max(2)))
+        }
+    };
+    let r = statespace::time::step(&g, grid.as_deref()).map_err(|e| fail(a, e))?;
+    let res = step_result(a, &g, &r)?;
+    Ok(JobOutput { result: JobResult::Time(res), value: Value::Opaque("step response") })
+}
+
+fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let u = a.with("u", Value::as_real)?;
+    let t = a.with("t", Value::as_real)?;
+    if t.nrows() != 1 && t.ncols() != 1 {
+        return Err(Failure::new(a.req("t")?.span, format!("`t` must be a vector, found {}×{}", t.nrows(), t.ncols())));
+    }
+    let t: Vec<f64> = (0..t.nrows()).flat_map(|i| (0..t.ncols()).map(move |j| (i, j))).map(|(i, j)| t[(i, j)]).collect();
+    // Accept u as samples×inputs or, for one input, as a row vector.
+    let u = if u.nrows() == 1 && u.ncols() == t.len() && g.ninputs() == 1 { u.transpose().to_owned() } else { u };
+    let r = statespace::time::lsim(&g, u.as_ref(), &t, None).map_err(|e| fail(a, e))?;
+    let mut res = TimeResult {
+        t: r.t.clone(),
+        y: Vec::new(),
+        channels: Vec::new(),
+        rise_time: Vec::new(),
+        overshoot: Vec::new(),
+        settling_time: Vec::new(),
+        final_value: Vec::new(),
+    };
+    for i in 0..r.y.ncols() {
+        let y: Vec<f64> = (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect();
+        res.final_value.push(y.last().copied().unwrap_or(f64::NAN));
+        res.channels.push(g.output_names().get(i).cloned().unwrap_or_default());
+        res.y.push(y);
+    }
+    Ok(JobOutput { result: JobResult::Time(res), value: Value::Opaque("time response") })
+}

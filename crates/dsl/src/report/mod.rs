@@ -1,0 +1,269 @@
+//! The report of a run: one entry per job, as data (serde `Serialize`).
+//!
+//! The JSON form is documented in `docs/report-schema.md`:
+//! `{"file", "jobs": [{"name", "kind", "status": "ok"|"error", "result", "error", "seconds"}]}`
+//! with a per-kind `result` object. Matrices are row-major nested arrays, complex numbers
+//! `[re, im]`, and non-finite numbers (an infinite norm, an undefined settling time) `null`.
+//! The `cli` crate writes it (and renders Markdown and SVG from it); nothing here prints.
+
+use faer::{MatRef, c64};
+use serde::Serialize;
+
+use crate::syntax::span::Span;
+
+/// A row-major real matrix.
+pub type Matrix = Vec<Vec<f64>>;
+
+/// A complex number as `[re, im]`.
+pub type Complex = [f64; 2];
+
+/// Converts a faer matrix to row-major nested vectors.
+pub fn matrix(m: MatRef<'_, f64>) -> Matrix {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+}
+
+/// Converts complex numbers to `[re, im]` pairs.
+pub fn complex(v: &[c64]) -> Vec<Complex> {
+    v.iter().map(|z| [z.re, z.im]).collect()
+}
+
+/// The whole report of one `.mu` file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// The file as named on the command line.
+    pub file: String,
+    /// Every job, in source order.
+    pub jobs: Vec<JobReport>,
+}
+
+impl Report {
+    /// `true` when every job succeeded.
+    pub fn all_ok(&self) -> bool {
+        self.jobs.iter().all(|j| j.status == Status::Ok)
+    }
+
+    /// Looks a job up by name.
+    pub fn job(&self, name: &str) -> Option<&JobReport> {
+        self.jobs.iter().find(|j| j.name == name)
+    }
+}
+
+/// Whether a job succeeded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// It ran and produced a result.
+    Ok,
+    /// It failed, was skipped because a dependency failed, or is not available yet.
+    Error,
+}
+
+/// One job's entry.
+#[derive(Clone, Debug, Serialize)]
+pub struct JobReport {
+    /// The binding name.
+    pub name: String,
+    /// The built-in that ran (`hinfnorm`, `care`, …).
+    pub kind: String,
+    /// Ok or error.
+    pub status: Status,
+    /// The result (`null` on error).
+    pub result: Option<JobResult>,
+    /// Why it failed (`null` when ok).
+    pub error: Option<String>,
+    /// Wall-clock time of the job, in seconds.
+    pub seconds: f64,
+    /// Where the failing job is written (not serialized: the CLI renders it as a diagnostic).
+    #[serde(skip)]
+    pub span: Span,
+    /// Hints on how to fix a failure (not serialized).
+    #[serde(skip)]
+    pub hints: Vec<String>,
+}
+
+/// A state-space model `(A, B, C, D)`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SystemData {
+    /// `A` (n×n).
+    pub a: Matrix,
+    /// `B` (n×m).
+    pub b: Matrix,
+    /// `C` (p×n).
+    pub c: Matrix,
+    /// `D` (p×m).
+    pub d: Matrix,
+}
+
+impl SystemData {
+    /// The matrices of `sys`.
+    pub fn of(sys: &statespace::Ss) -> Self {
+        SystemData { a: matrix(sys.a()), b: matrix(sys.b()), c: matrix(sys.c()), d: matrix(sys.d()) }
+    }
+}
+
+/// Singular values over frequency (for plots).
+#[derive(Clone, Debug, Serialize)]
+pub struct SigmaCurve {
+    /// Frequencies in rad/s.
+    pub omega: Vec<f64>,
+    /// `values[k][i]` = the i-th largest singular value at `omega[k]`.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// The per-kind result of a job (serialized without a tag: the job's `kind` says which).
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum JobResult {
+    /// `hinfnorm`.
+    Hinf(HinfResult),
+    /// `h2norm`.
+    H2(H2Result),
+    /// `care`, `dare`, `lqr`.
+    Riccati(RiccatiResult),
+    /// `lyap`.
+    Lyapunov(LyapunovResult),
+    /// `mussv`.
+    Mu(MuResult),
+    /// `hsvd`.
+    Hsv(HsvResult),
+    /// `balred`, `hankelmr`.
+    Reduction(ReductionResult),
+    /// `hinfsyn`, `h2syn`.
+    Synthesis(SynthesisResult),
+    /// `step`, `lsim`.
+    Time(TimeResult),
+}
+
+/// `hinfnorm`.
+#[derive(Clone, Debug, Serialize)]
+pub struct HinfResult {
+    /// `‖G‖∞` (`null` when infinite: the system is unstable).
+    pub norm: f64,
+    /// Frequency (rad/s) of the peak.
+    pub peak_frequency: f64,
+    /// Certified lower bound.
+    pub lower: f64,
+    /// Certified upper bound.
+    pub upper: f64,
+    /// Singular values over frequency.
+    pub sigma: SigmaCurve,
+}
+
+/// `h2norm`.
+#[derive(Clone, Debug, Serialize)]
+pub struct H2Result {
+    /// `‖G‖₂` (`null` when infinite).
+    pub norm: f64,
+    /// Relative residual of the Gramian's Lyapunov equation.
+    pub residual: f64,
+}
+
+/// `care`, `dare`, `lqr`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RiccatiResult {
+    /// The stabilizing solution `X`.
+    pub x: Matrix,
+    /// The gain `K` (`u = −Kx`).
+    pub k: Matrix,
+    /// Relative residual of the equation.
+    pub residual: f64,
+    /// Reciprocal condition estimate of the solution's basis.
+    pub rcond: f64,
+    /// Closed-loop poles `eig(A − BK)`.
+    pub closed_loop_poles: Vec<Complex>,
+}
+
+/// `lyap`.
+#[derive(Clone, Debug, Serialize)]
+pub struct LyapunovResult {
+    /// The solution `X`.
+    pub x: Matrix,
+    /// Relative residual.
+    pub residual: f64,
+    /// Separation estimate of the Lyapunov operator.
+    pub sep: f64,
+}
+
+/// `mussv`.
+#[derive(Clone, Debug, Serialize)]
+pub struct MuResult {
+    /// Upper bound on μ (the peak over frequency for systems).
+    pub upper: f64,
+    /// Lower bound on μ.
+    pub lower: f64,
+    /// For systems: the frequency of the peak upper bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_frequency: Option<f64>,
+    /// For systems: the frequencies of the curves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega: Option<Vec<f64>>,
+    /// For systems: upper bound at each frequency.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper_curve: Option<Vec<f64>>,
+    /// For systems: lower bound at each frequency.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lower_curve: Option<Vec<f64>>,
+}
+
+/// `hsvd`.
+#[derive(Clone, Debug, Serialize)]
+pub struct HsvResult {
+    /// Hankel singular values, decreasing.
+    pub hsv: Vec<f64>,
+}
+
+/// `balred`, `hankelmr`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReductionResult {
+    /// The reduced model.
+    pub system: SystemData,
+    /// A priori bound on `‖G − G_r‖∞`.
+    pub error_bound: f64,
+    /// Order of the reduced model.
+    pub order: usize,
+    /// Hankel singular values of the original model.
+    pub hsv: Vec<f64>,
+}
+
+/// One `γ` test of an H∞ synthesis.
+#[derive(Clone, Debug, Serialize)]
+pub struct GammaTest {
+    /// The `γ` tested.
+    pub gamma: f64,
+    /// Whether a controller achieving it exists.
+    pub feasible: bool,
+}
+
+/// `hinfsyn`, `h2syn`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SynthesisResult {
+    /// The achieved `γ` (`hinfsyn`) or the optimal H2 norm (`h2syn`).
+    pub gamma: f64,
+    /// The controller.
+    pub controller: SystemData,
+    /// `‖F_l(P, K)‖∞`, recomputed independently on the closed loop.
+    pub closed_loop_norm: f64,
+    /// The `γ` iterations (empty for `h2syn`).
+    pub history: Vec<GammaTest>,
+    /// Closed-loop singular values over frequency.
+    pub sigma: SigmaCurve,
+}
+
+/// `step`, `lsim`.
+#[derive(Clone, Debug, Serialize)]
+pub struct TimeResult {
+    /// Sample times.
+    pub t: Vec<f64>,
+    /// One row of samples per channel (see `channels`).
+    pub y: Vec<Vec<f64>>,
+    /// Channel names: `"y1"` for `lsim`, `"y1<-u1"` (output ← stepped input) for `step`.
+    pub channels: Vec<String>,
+    /// 10–90 % rise time per channel (`step` only).
+    pub rise_time: Vec<f64>,
+    /// Overshoot in percent per channel (`step` only).
+    pub overshoot: Vec<f64>,
+    /// 2 % settling time per channel (`step` only; `null` when not settled in the window).
+    pub settling_time: Vec<f64>,
+    /// Final value per channel: the DC gain of a stable system, else the last sample.
+    pub final_value: Vec<f64>,
+}

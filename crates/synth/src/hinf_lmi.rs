@@ -1,0 +1,574 @@
+//! H∞ synthesis by the bounded-real-lemma LMIs of Gahinet & Apkarian, solved with clarabel.
+//!
+//! For `D22 = 0` (removed by the loop shift) a controller of order `n` with
+//! `‖F_l(P, K)‖∞ < γ` exists iff there are symmetric `R`, `S` with
+//! $$ \begin{bmatrix} N_R & 0\\ 0 & I\end{bmatrix}^\top
+//!    \begin{bmatrix} AR + RA^\top & RC_1^\top & B_1\\ C_1R & -\gamma I & D_{11}\\
+//!    B_1^\top & D_{11}^\top & -\gamma I\end{bmatrix}
+//!    \begin{bmatrix} N_R & 0\\ 0 & I\end{bmatrix} \prec 0, \qquad
+//!    \begin{bmatrix} N_S & 0\\ 0 & I\end{bmatrix}^\top
+//!    \begin{bmatrix} A^\top S + SA & SB_1 & C_1^\top\\ B_1^\top S & -\gamma I & D_{11}^\top\\
+//!    C_1 & D_{11} & -\gamma I\end{bmatrix}
+//!    \begin{bmatrix} N_S & 0\\ 0 & I\end{bmatrix} \prec 0, \qquad
+//!    \begin{bmatrix} R & I\\ I & S\end{bmatrix} \succeq 0, $$
+//! where the columns of `N_R` span `ker [B2ᵀ D12ᵀ]` and those of `N_S` span `ker [C2 D21]`.
+//! No rank or imaginary-axis assumption is needed. The LMIs are affine in `(R, S, γ)`:
+//! one SDP minimises `γ`; at the returned `γ` (raised by the relative tolerance) a second SDP
+//! finds the most strictly feasible `(R, S)`, the closed-loop Lyapunov matrix
+//! `X_cl = [[S, N], [N, N]]`, `N = S − R⁻¹` (so `(X_cl⁻¹)₁₁ = R`) is formed, and a third SDP
+//! solves the closed-loop bounded-real inequality, affine in `Θ = [[A_K, B_K], [C_K, D_K]]`
+//! for fixed `X_cl`, for the controller (with a small norm penalty on `Θ`).
+//!
+//! References: P. Gahinet, P. Apkarian, "A linear matrix inequality approach to H∞ control",
+//! *Int. J. Robust Nonlinear Control* 4 (1994) 421–448 (Theorem 4.3 and §5); T. Iwasaki,
+//! R. E. Skelton, *Automatica* 30(8) (1994); clarabel: P. Goulart, Y. Chen (2024),
+//! arXiv:2405.12762.
+//!
+//! Architecture note: this module uses clarabel directly, which breaks the invariant "only
+//! `dscale` depends on clarabel"; see the crate report for the plan to move [`Sdp`] into
+//! `dscale`.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use faer::{Mat, MatRef};
+use lapack_faer as _;
+use statespace::interconnect::lft_lower;
+
+use crate::error::{Result, SynthError};
+use crate::hinf::{GammaStep, HinfMethod, HinfProblem, HinfSolution};
+use crate::hinf_glover_doyle::{Infeasibility, hcat};
+use crate::plant::{Controller, Parts, frob};
+use crate::tol;
+
+/// A dense real SDP `min qᵀz` s.t. `F₀ + Σ zₖFₖ ⪰ 0` (symmetric `F`) and `Σ aₖzₖ + c ≥ 0`,
+/// in clarabel's form `A z + s = b`, `s ∈ K` (scaled upper triangles by columns).
+struct Sdp {
+    nvars: usize,
+    rows: usize,
+    ti: Vec<usize>,
+    tj: Vec<usize>,
+    tv: Vec<f64>,
+    b: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+/// Result of one SDP.
+struct SdpResult {
+    z: Vec<f64>,
+    status: SolverStatus,
+}
+
+impl SdpResult {
+    fn ok(&self) -> bool {
+        matches!(self.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
+    }
+}
+
+impl Sdp {
+    fn new(nvars: usize) -> Sdp {
+        Sdp { nvars, rows: 0, ti: Vec::new(), tj: Vec::new(), tv: Vec::new(), b: Vec::new(), cones: Vec::new() }
+    }
+
+    /// `f0 + Σ z_k F_k ⪰ 0`; `terms` are `(k, F_k)`, all `d×d` symmetric.
+    fn add_lmi(&mut self, f0: MatRef<'_, f64>, terms: &[(usize, Mat<f64>)]) {
+        let d = f0.nrows();
+        let len = d * (d + 1) / 2;
+        let base = self.rows;
+        let svec = |m: MatRef<'_, f64>, r: usize, c: usize| {
+            let v = 0.5 * (m[(r, c)] + m[(c, r)]);
+            if r == c { v } else { v * std::f64::consts::SQRT_2 }
+        };
+        for &(k, ref f) in terms {
+            for c in 0..d {
+                for r in 0..=c {
+                    let v = svec(f.as_ref(), r, c);
+                    if v != 0.0 {
+                        self.ti.push(base + c * (c + 1) / 2 + r);
+                        self.tj.push(k);
+                        self.tv.push(-v);
+                    }
+                }
+            }
+        }
+        for c in 0..d {
+            for r in 0..=c {
+                self.b.push(svec(f0, r, c));
+            }
+        }
+        debug_assert_eq!(self.b.len(), base + len);
+        self.rows += len;
+        self.cones.push(if d == 1 {
+            SupportedConeT::NonnegativeConeT(1)
+        } else {
+            SupportedConeT::PSDTriangleConeT(d)
+        });
+    }
+
+    /// `Σ a_k z_k + c ≥ 0`.
+    fn add_nonnegative(&mut self, a: &[(usize, f64)], c: f64) {
+        for &(k, v) in a {
+            self.ti.push(self.rows);
+            self.tj.push(k);
+            self.tv.push(-v);
+        }
+        self.b.push(c);
+        self.rows += 1;
+        self.cones.push(SupportedConeT::NonnegativeConeT(1));
+    }
+
+    fn solve(&self, q: &[f64]) -> Result<SdpResult> {
+        let p = CscMatrix::<f64>::zeros((self.nvars, self.nvars));
+        let a = CscMatrix::new_from_triplets(self.rows, self.nvars, self.ti.clone(), self.tj.clone(), self.tv.clone());
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .tol_gap_abs(tol::LMI_SOLVER_TOL)
+            .tol_gap_rel(tol::LMI_SOLVER_TOL)
+            .tol_feas(tol::LMI_SOLVER_TOL)
+            .build()
+            .map_err(|e| SynthError::LmiSolver { detail: e.to_string() })?;
+        let mut solver = DefaultSolver::new(&p, q, &a, &self.b, &self.cones, settings)
+            .map_err(|e| SynthError::LmiSolver { detail: e.to_string() })?;
+        solver.solve();
+        Ok(SdpResult { z: solver.solution.x.clone(), status: solver.solution.status })
+    }
+}
+
+/// Orthonormal basis of the null space of `m` (columns), by SVD with the rank tolerance
+/// `LMI_NULLSPACE · σ_max`.
+fn null_space(m: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    let (r, c) = (m.nrows(), m.ncols());
+    if r == 0 {
+        return Ok(Mat::identity(c, c));
+    }
+    let s = m.svd().map_err(|_| {
+        SynthError::Linalg(linalg::LinalgError::NoConvergence { what: "SVD (LMI null space)", iterations: 0 })
+    })?;
+    let sv = s.S().column_vector();
+    let smax = if r.min(c) > 0 { sv[0] } else { 0.0 };
+    let rank = (0..r.min(c)).filter(|&i| sv[i] > tol::LMI_NULLSPACE * smax && sv[i] > 0.0).count();
+    Ok(s.V().subcols(rank, c - rank).to_owned())
+}
+
+/// Symmetric unit matrices `E_ij + E_ji` (i ≤ j; `E_ii` on the diagonal), in the order of the
+/// variables of a symmetric `n×n` unknown.
+fn sym_basis(n: usize) -> Vec<(usize, usize)> {
+    let mut v = Vec::with_capacity(n * (n + 1) / 2);
+    for j in 0..n {
+        for i in 0..=j {
+            v.push((i, j));
+        }
+    }
+    v
+}
+
+fn sym_from(z: &[f64], n: usize, offset: usize) -> Mat<f64> {
+    let mut m = Mat::<f64>::zeros(n, n);
+    for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
+        m[(i, j)] = z[offset + k];
+        m[(j, i)] = z[offset + k];
+    }
+    m
+}
+
+/// `T ᵀ M T` for `T = diag(N, I_k)`.
+fn project(m: &Mat<f64>, nb: MatRef<'_, f64>, k: usize) -> Mat<f64> {
+    let (rn, cn) = (nb.nrows(), nb.ncols());
+    let t = Mat::from_fn(rn + k, cn + k, |i, j| match (i < rn, j < cn) {
+        (true, true) => nb[(i, j)],
+        (false, false) => {
+            if i - rn == j - cn {
+                1.0
+            } else {
+                0.0
+            }
+        }
+        _ => 0.0,
+    });
+    t.transpose() * m * &t
+}
+
+/// The data of the three LMIs in the variables `z = [svec(R), svec(S), γ or t]`: either
+/// `γ` is a variable (index `2·nsym`) or it is fixed and that slot holds the strictness `t`;
+/// plus the bounds `R, S ⪯ bound·I`.
+struct GaLmis<'a> {
+    p: &'a Parts,
+    nr: Mat<f64>,
+    ns: Mat<f64>,
+}
+
+impl GaLmis<'_> {
+    fn nsym(&self) -> usize {
+        let n = self.p.n();
+        n * (n + 1) / 2
+    }
+
+    /// Adds `−Tᵀ M(R, γ) T − t I ⪰ 0` etc. `gamma`: `Some(γ)` fixes it, `None` makes it
+    /// the variable `2·nsym`. `t_var`: index of the strictness variable, if any.
+    fn build(&self, sdp: &mut Sdp, gamma: Option<f64>, t_var: Option<usize>, bound: f64) {
+        let p = self.p;
+        let (n, m1, p1) = (p.n(), p.m1(), p.p1());
+        let ns = self.nsym();
+        let gvar = 2 * ns;
+        // LMI (1) on (x, z | w): M = [[AR + RAᵀ, RC1ᵀ, B1], [C1R, −γI, D11], [B1ᵀ, D11ᵀ, −γI]].
+        let d1 = n + p1 + m1;
+        let mut c1 = Mat::<f64>::zeros(d1, d1);
+        for i in 0..n {
+            for j in 0..m1 {
+                c1[(i, n + p1 + j)] = p.b1[(i, j)];
+                c1[(n + p1 + j, i)] = p.b1[(i, j)];
+            }
+        }
+        for i in 0..p1 {
+            for j in 0..m1 {
+                c1[(n + i, n + p1 + j)] = p.d11[(i, j)];
+                c1[(n + p1 + j, n + i)] = p.d11[(i, j)];
+            }
+        }
+        let mut g1 = Mat::<f64>::zeros(d1, d1);
+        for i in n..d1 {
+            g1[(i, i)] = -1.0;
+        }
+        // LMI (2) on (x, w | z): [[AᵀS + SA, SB1, C1ᵀ], [B1ᵀS, −γI, D11ᵀ], [C1, D11, −γI]].
+        let d2 = n + m1 + p1;
+        let mut c2 = Mat::<f64>::zeros(d2, d2);
+        for i in 0..n {
+            for j in 0..p1 {
+                c2[(i, n + m1 + j)] = p.c1[(j, i)];
+                c2[(n + m1 + j, i)] = p.c1[(j, i)];
+            }
+        }
+        for i in 0..m1 {
+            for j in 0..p1 {
+                c2[(n + i, n + m1 + j)] = p.d11[(j, i)];
+                c2[(n + m1 + j, n + i)] = p.d11[(j, i)];
+            }
+        }
+        let mut g2 = Mat::<f64>::zeros(d2, d2);
+        for i in n..d2 {
+            g2[(i, i)] = -1.0;
+        }
+        let basis = sym_basis(n);
+        let unit = |i: usize, j: usize| {
+            let mut e = Mat::<f64>::zeros(n, n);
+            e[(i, j)] = 1.0;
+            e[(j, i)] = 1.0;
+            e
+        };
+        let (pc1, pg1) = (project(&c1, self.nr.as_ref(), m1), project(&g1, self.nr.as_ref(), m1));
+        let (pc2, pg2) = (project(&c2, self.ns.as_ref(), p1), project(&g2, self.ns.as_ref(), p1));
+        let k1 = pc1.nrows();
+        let k2 = pc2.nrows();
+        let mut terms1: Vec<(usize, Mat<f64>)> = Vec::new();
+        let mut terms2: Vec<(usize, Mat<f64>)> = Vec::new();
+        for (k, &(i, j)) in basis.iter().enumerate() {
+            let e = unit(i, j);
+            let mut m = Mat::<f64>::zeros(d1, d1);
+            let ae = &p.a * &e;
+            let ec = &e * p.c1.transpose();
+            for r in 0..n {
+                for c in 0..n {
+                    m[(r, c)] = ae[(r, c)] + ae[(c, r)];
+                }
+                for c in 0..p1 {
+                    m[(r, n + c)] = ec[(r, c)];
+                    m[(n + c, r)] = ec[(r, c)];
+                }
+            }
+            terms1.push((k, -project(&m, self.nr.as_ref(), m1)));
+            let mut m = Mat::<f64>::zeros(d2, d2);
+            let ea = &e * &p.a;
+            let eb = &e * &p.b1;
+            for r in 0..n {
+                for c in 0..n {
+                    m[(r, c)] = ea[(r, c)] + ea[(c, r)];
+                }
+                for c in 0..m1 {
+                    m[(r, n + c)] = eb[(r, c)];
+                    m[(n + c, r)] = eb[(r, c)];
+                }
+            }
+            terms2.push((ns + k, -project(&m, self.ns.as_ref(), p1)));
+        }
+        let (f01, f02) = match gamma {
+            Some(g) => (-(&pc1 + &pg1 * g), -(&pc2 + &pg2 * g)),
+            None => {
+                terms1.push((gvar, -pg1));
+                terms2.push((gvar, -pg2));
+                (-pc1, -pc2)
+            }
+        };
+        if let Some(t) = t_var {
+            terms1.push((t, -Mat::<f64>::identity(k1, k1)));
+            terms2.push((t, -Mat::<f64>::identity(k2, k2)));
+        }
+        sdp.add_lmi(f01.as_ref(), &terms1);
+        sdp.add_lmi(f02.as_ref(), &terms2);
+        // (3) [[R, I], [I, S]] ⪰ t I.
+        let mut f03 = Mat::<f64>::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            f03[(i, n + i)] = 1.0;
+            f03[(n + i, i)] = 1.0;
+        }
+        let mut terms3: Vec<(usize, Mat<f64>)> = Vec::new();
+        for (k, &(i, j)) in basis.iter().enumerate() {
+            let mut e = Mat::<f64>::zeros(2 * n, 2 * n);
+            e[(i, j)] = 1.0;
+            e[(j, i)] = 1.0;
+            terms3.push((k, e));
+            let mut e = Mat::<f64>::zeros(2 * n, 2 * n);
+            e[(n + i, n + j)] = 1.0;
+            e[(n + j, n + i)] = 1.0;
+            terms3.push((ns + k, e));
+        }
+        if let Some(t) = t_var {
+            terms3.push((t, -Mat::<f64>::identity(2 * n, 2 * n)));
+        }
+        sdp.add_lmi(f03.as_ref(), &terms3);
+        // Bounds R ⪯ bound·I, S ⪯ bound·I keep the SDP away from infinite solutions.
+        for off in [0, ns] {
+            let f0 = Mat::<f64>::identity(n, n) * bound;
+            let terms: Vec<(usize, Mat<f64>)> =
+                basis.iter().enumerate().map(|(k, &(i, j))| (off + k, -unit(i, j))).collect();
+            sdp.add_lmi(f0.as_ref(), &terms);
+        }
+    }
+}
+
+/// A natural size for `R` and `S` bounds: `LMI_BOUND` times the data's magnitude.
+fn bound_of(p: &Parts) -> f64 {
+    let s = frob(p.a.as_ref()) + frob(p.b1.as_ref()) + frob(p.b2.as_ref()) + frob(p.c1.as_ref()) + frob(p.c2.as_ref()) + frob(p.d11.as_ref()) + 1.0;
+    tol::LMI_BOUND * s
+}
+
+/// The LMI method of [`crate::hinfsyn`].
+pub(crate) fn lmi_method(
+    prob: &HinfProblem<'_>,
+    parts: &Parts,
+    gamma_range: Option<(f64, f64)>,
+    rel_tol: f64,
+    max_iter: usize,
+) -> Result<HinfSolution> {
+    let p = parts;
+    let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
+    let nr = null_space(hcat(p.b2.transpose(), p.d12.transpose()).as_ref())?;
+    let ns = null_space(hcat(p.c2.as_ref(), p.d21.as_ref()).as_ref())?;
+    let lmis = GaLmis { p, nr, ns };
+    let nsym = lmis.nsym();
+    let bound = bound_of(p);
+    let mut history = Vec::new();
+    // Phase 1: γ_min (or the given range's lower end as a floor).
+    let (gamma_lower, mut gamma) = match gamma_range {
+        Some((lo, hi)) if lo == hi => (lo, hi),
+        _ => {
+            let mut sdp = Sdp::new(2 * nsym + 1);
+            lmis.build(&mut sdp, None, None, bound);
+            sdp.add_nonnegative(&[(2 * nsym, 1.0)], 0.0);
+            let mut q = vec![0.0; 2 * nsym + 1];
+            q[2 * nsym] = 1.0;
+            let res = sdp.solve(&q)?;
+            if !res.ok() {
+                return Err(SynthError::LmiSolver { detail: format!("γ minimisation: {:?}", res.status) });
+            }
+            let gmin = res.z[2 * nsym].max(0.0);
+            let (lo, hi) = gamma_range.unwrap_or((0.0, f64::INFINITY));
+            if gmin > hi {
+                return Err(SynthError::InfeasibleAtUpperBound {
+                    gamma: hi,
+                    reason: format!("the LMI optimum is γ = {gmin:e}"),
+                });
+            }
+            history.push(GammaStep { gamma: gmin, infeasibility: None });
+            (gmin.max(lo), (gmin * (1.0 + rel_tol)).max(lo))
+        }
+    };
+    // Phase 2/3 at γ, raised while the controller SDPs fail.
+    for attempt in 0..=tol::BACKOFF_STEPS {
+        if history.len() > max_iter + tol::BACKOFF_STEPS {
+            break;
+        }
+        match controller_at(&lmis, gamma, bound)? {
+            Ok((k, r, s)) => {
+                history.push(GammaStep { gamma, infeasibility: None });
+                let k = k.shift_d22(p.d22.as_ref())?;
+                let controller = k
+                    .into_ss()?
+                    .with_input_names(prob.plant.output_names()[p1..].to_vec())?
+                    .with_output_names(prob.plant.input_names()[m1..].to_vec())?;
+                let closed_loop = lft_lower(prob.plant, &controller, prob.nmeas, prob.ncon)?;
+                let rinv = r.partial_piv_lu().inverse();
+                let sinv = s.partial_piv_lu().inverse();
+                let x_inf = &rinv * gamma;
+                let y_inf = &sinv * gamma;
+                let xy = &x_inf * &y_inf;
+                let rho_xy = xy
+                    .eigenvalues()
+                    .map_err(|_| SynthError::Linalg(linalg::LinalgError::NoConvergence { what: "eigenvalues of X∞Y∞", iterations: 0 }))?
+                    .iter()
+                    .fold(0.0f64, |a, l| a.max(l.norm()));
+                let ratio = |m: &Mat<f64>| -> f64 {
+                    m.singular_values().ok().and_then(|s| match (s.first(), s.last()) {
+                        (Some(&a), Some(&b)) if a > 0.0 => Some(b / a),
+                        _ => None,
+                    }).unwrap_or(0.0)
+                };
+                let rcond = [
+                    if m2 > 0 { ratio(&p.d12) } else { 1.0 },
+                    if p2 > 0 { ratio(&p.d21) } else { 1.0 },
+                    linalg::cond::rcond1(r.as_ref())?,
+                    linalg::cond::rcond1(s.as_ref())?,
+                ];
+                debug_assert_eq!(x_inf.nrows(), n);
+                return Ok(HinfSolution {
+                    controller,
+                    gamma,
+                    gamma_lower,
+                    closed_loop,
+                    x_inf,
+                    y_inf,
+                    rho_xy,
+                    history,
+                    rcond,
+                    rcond_coupling: linalg::cond::rcond1((&r * &s - Mat::<f64>::identity(n, n)).as_ref())?,
+                    method: HinfMethod::Lmi,
+                });
+            }
+            Err(why) => {
+                history.push(GammaStep { gamma, infeasibility: Some(why.clone()) });
+                if matches!(gamma_range, Some((lo, hi)) if lo == hi) || attempt == tol::BACKOFF_STEPS {
+                    return Err(SynthError::InfeasibleAtUpperBound { gamma, reason: why.to_string() });
+                }
+                gamma *= 1.0 + tol::BACKOFF_FACTOR * rel_tol * (1u64 << attempt) as f64;
+            }
+        }
+    }
+    Err(SynthError::InfeasibleAtUpperBound { gamma, reason: "iteration limit".into() })
+}
+
+/// The most strictly feasible `(R, S)` at `γ` and the controller from them; `Ok(Err(..))`
+/// when the LMIs are infeasible at `γ`.
+#[allow(clippy::type_complexity)]
+fn controller_at(
+    lmis: &GaLmis<'_>,
+    gamma: f64,
+    bound: f64,
+) -> Result<std::result::Result<(Controller, Mat<f64>, Mat<f64>), Infeasibility>> {
+    let p = lmis.p;
+    let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
+    let nsym = lmis.nsym();
+    let t = 2 * nsym; // γ is fixed, so its slot holds the strictness t
+    let mut sdp = Sdp::new(t + 1);
+    lmis.build(&mut sdp, Some(gamma), Some(t), bound);
+    sdp.add_nonnegative(&[(t, -1.0)], gamma); // t ≤ γ keeps the objective bounded
+    let mut q = vec![0.0; t + 1];
+    q[t] = -1.0;
+    let res = sdp.solve(&q)?;
+    if !res.ok() || res.z[t] <= 0.0 {
+        return Ok(Err(Infeasibility::Lmi { detail: format!("{:?}, strictness {:e}", res.status, res.z.get(t).copied().unwrap_or(f64::NAN)) }));
+    }
+    let r = sym_from(&res.z, n, 0);
+    let s = sym_from(&res.z, n, nsym);
+    // X_cl = [[S, N], [N, N]], N = S − R⁻¹.
+    let rinv = r.partial_piv_lu().inverse();
+    let nn = &s - &rinv;
+    let xcl = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => s[(i, j)],
+        (true, false) => nn[(i, j - n)],
+        (false, true) => nn[(i - n, j)],
+        (false, false) => nn[(i - n, j - n)],
+    });
+    // Closed-loop BRL affine in Θ = [[Ak, Bk], [Ck, Dk]] ((n+m2)×(n+p2)):
+    // Ψ + Pᵀ Θᵀ Q + Qᵀ Θ P ≺ 0 with Q = [B̃ᵀX, 0, D̃12ᵀ], P = [C̃, D̃21, 0].
+    let nc = 2 * n;
+    let a0 = Mat::from_fn(nc, nc, |i, j| if i < n && j < n { p.a[(i, j)] } else { 0.0 });
+    let b0 = Mat::from_fn(nc, m1, |i, j| if i < n { p.b1[(i, j)] } else { 0.0 });
+    let c0 = Mat::from_fn(p1, nc, |i, j| if j < n { p.c1[(i, j)] } else { 0.0 });
+    let bt = Mat::from_fn(nc, n + m2, |i, j| match (i < n, j < n) {
+        (true, false) => p.b2[(i, j - n)],
+        (false, true) => if i - n == j { 1.0 } else { 0.0 },
+        _ => 0.0,
+    });
+    let ct = Mat::from_fn(n + p2, nc, |i, j| match (i < n, j < n) {
+        (true, false) => if i == j - n { 1.0 } else { 0.0 },
+        (false, true) => p.c2[(i - n, j)],
+        _ => 0.0,
+    });
+    let d21t = Mat::from_fn(n + p2, m1, |i, j| if i < n { 0.0 } else { p.d21[(i - n, j)] });
+    let d12t = Mat::from_fn(p1, n + m2, |i, j| if j < n { 0.0 } else { p.d12[(i, j - n)] });
+    let dim = nc + m1 + p1;
+    let xa = &xcl * &a0;
+    let xb = &xcl * &b0;
+    let mut psi = Mat::<f64>::zeros(dim, dim);
+    for i in 0..nc {
+        for j in 0..nc {
+            psi[(i, j)] = xa[(i, j)] + xa[(j, i)];
+        }
+        for j in 0..m1 {
+            psi[(i, nc + j)] = xb[(i, j)];
+            psi[(nc + j, i)] = xb[(i, j)];
+        }
+        for j in 0..p1 {
+            psi[(i, nc + m1 + j)] = c0[(j, i)];
+            psi[(nc + m1 + j, i)] = c0[(j, i)];
+        }
+    }
+    for i in 0..m1 {
+        psi[(nc + i, nc + i)] = -gamma;
+        for j in 0..p1 {
+            psi[(nc + i, nc + m1 + j)] = p.d11[(j, i)];
+            psi[(nc + m1 + j, nc + i)] = p.d11[(j, i)];
+        }
+    }
+    for i in 0..p1 {
+        psi[(nc + m1 + i, nc + m1 + i)] = -gamma;
+    }
+    let qm = bt.transpose() * &xcl;
+    let qfull = Mat::from_fn(n + m2, dim, |i, j| if j < nc { qm[(i, j)] } else if j >= nc + m1 { d12t[(j - nc - m1, i)] } else { 0.0 });
+    let pfull = Mat::from_fn(n + p2, dim, |i, j| if j < nc { ct[(i, j)] } else if j < nc + m1 { d21t[(i, j - nc)] } else { 0.0 });
+    let (rows, cols) = (n + m2, n + p2);
+    let nth = rows * cols;
+    // Variables: Θ (column-major), t, s (norm bound of Θ).
+    let (tv, sv) = (nth, nth + 1);
+    let mut sdp = Sdp::new(nth + 2);
+    let mut terms: Vec<(usize, Mat<f64>)> = Vec::with_capacity(nth + 1);
+    for jc in 0..cols {
+        for ir in 0..rows {
+            // Qᵀ E P + Pᵀ Eᵀ Q with E = e_ir e_jcᵀ.
+            let qr = qfull.row(ir).transpose().to_owned();
+            let pr = pfull.row(jc).transpose().to_owned();
+            let m = &qr * pr.transpose() + &pr * qr.transpose();
+            terms.push((jc * rows + ir, -m));
+        }
+    }
+    terms.push((tv, -Mat::<f64>::identity(dim, dim)));
+    sdp.add_lmi((-&psi).as_ref(), &terms);
+    // ‖Θ‖₂ ≤ s: [[sI, Θ], [Θᵀ, sI]] ⪰ 0.
+    let mut nterms: Vec<(usize, Mat<f64>)> = Vec::with_capacity(nth + 1);
+    for jc in 0..cols {
+        for ir in 0..rows {
+            let mut e = Mat::<f64>::zeros(rows + cols, rows + cols);
+            e[(ir, rows + jc)] = 1.0;
+            e[(rows + jc, ir)] = 1.0;
+            nterms.push((jc * rows + ir, e));
+        }
+    }
+    nterms.push((sv, Mat::<f64>::identity(rows + cols, rows + cols)));
+    sdp.add_lmi(Mat::<f64>::zeros(rows + cols, rows + cols).as_ref(), &nterms);
+    sdp.add_nonnegative(&[(tv, -1.0)], gamma);
+    let mut q = vec![0.0; nth + 2];
+    q[tv] = -1.0;
+    q[sv] = tol::LMI_CONTROLLER_REG / bound;
+    let res = sdp.solve(&q)?;
+    if !res.ok() || res.z[tv] <= 0.0 {
+        return Ok(Err(Infeasibility::Lmi { detail: format!("controller LMI: {:?}", res.status) }));
+    }
+    let th = Mat::from_fn(rows, cols, |i, j| res.z[j * rows + i]);
+    let k = Controller {
+        a: th.submatrix(0, 0, n, n).to_owned(),
+        b: th.submatrix(0, n, n, p2).to_owned(),
+        c: th.submatrix(n, 0, m2, n).to_owned(),
+        d: th.submatrix(n, n, m2, p2).to_owned(),
+    };
+    Ok(Ok((k, r, s)))
+}
