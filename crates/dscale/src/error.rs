@@ -70,6 +70,25 @@ pub enum DscaleError {
         /// Clarabel's message.
         detail: String,
     },
+    /// Bad data for a D-scale fit: lengths that differ, non-positive or non-finite
+    /// frequencies or magnitudes, an order above the maximum.
+    #[error("D-scale fit: {detail}")]
+    FitInput {
+        /// What exactly is wrong, with the sizes or values involved.
+        detail: String,
+    },
+    /// The spectral factor of a fitted |D(jω)|² has a root on the imaginary axis (the fit
+    /// touches zero or infinity), so D or D⁻¹ would not be stable.
+    #[error("D-scale fit of order {order}: spectral factor has a root on the imaginary axis at {root}")]
+    FitAxisRoot {
+        /// Order of the fit.
+        order: usize,
+        /// The offending root (in s, rad/s).
+        root: String,
+    },
+    /// A state-space operation failed while realizing a fitted scaling.
+    #[error(transparent)]
+    Statespace(#[from] statespace::SsError),
     /// A linear-algebra kernel failed.
     #[error(transparent)]
     Linalg(#[from] linalg::LinalgError),

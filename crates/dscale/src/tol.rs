@@ -105,3 +105,56 @@ pub const LMI_D_REGULARIZATION: f64 = 1e-10;
 /// this, D is numerically singular and D⁻¹ meaningless. `√ε` keeps cond(D) ≤ 1/√ε, i.e.
 /// cond(D M D⁻¹) stays within double precision range.
 pub const HERMITIAN_FLOOR: f64 = 1.5e-8;
+
+/// Largest order of a fitted D-scale ([`crate::fit`]): MATLAB `musyn`'s default bound of 5.
+/// Higher orders inflate the D-scaled plant (each order adds states on every scaled channel)
+/// for little gain in the μ bound.
+pub const FIT_MAX_ORDER: usize = 5;
+
+/// Default fit error accepted by the automatic order selection of [`crate::fit`]: the
+/// smallest order whose log-magnitude error `max_k |ln d(ω_k) − ln |D(jω_k)||` is at most
+/// this is chosen. `0.05` neper is a 5 % magnitude error: D enters the μ bound as
+/// `σ̄(D M D⁻¹)`, so a scaling within 5 % of the optimal one changes the bound by at most a
+/// few per cent on the worst frequencies and usually far less (most of the grid is away
+/// from the peak); tighter fits cost states without moving the D-K iteration.
+pub const FIT_ACCEPT_LOG_ERROR: f64 = 0.05;
+
+/// Absolute stopping width of the bisection on the log-Chebyshev level t (in nepers of
+/// |D|², i.e. half of it on |D|): stop when `t_hi − t_lo ≤ FIT_T_ABS + FIT_T_REL·t_hi`.
+/// 1e-4 neper is far below any accepted fit error, so the last bisection steps cannot
+/// change the order selected.
+pub const FIT_T_ABS: f64 = 1e-4;
+
+/// Relative stopping width of the bisection on t (see [`FIT_T_ABS`]): the optimum is only
+/// needed to 1 % of itself to compare orders.
+pub const FIT_T_REL: f64 = 1e-2;
+
+/// Largest number of LP solves for one order of one fit (bisection with Dinkelbach-type
+/// updates converges in about 10; the limit guards against clarabel failures repeating).
+pub const FIT_MAX_SOLVES: usize = 40;
+
+/// Margin of the LP below which a level t counts as infeasible: the LP maximises a common
+/// slack s of all inequalities (rows normalised to O(1) entries); `s ≤ FIT_MARGIN_FLOOR`
+/// is within clarabel's feasibility tolerance ([`SDP_TOL`]) times a safety factor 10 and
+/// proves nothing.
+pub const FIT_MARGIN_FLOOR: f64 = 1e-7;
+
+/// Decades by which the positivity/range grid of a fit extends beyond the data on each
+/// side: the fitted |D|² is kept within the range of the data (widened by the fit level)
+/// there too, so that the rational function neither vanishes nor blows up off the grid.
+pub const FIT_RANGE_DECADES: f64 = 2.0;
+
+/// Points per decade of the positivity/range grid of a fit (in ω).
+pub const FIT_RANGE_POINTS_PER_DECADE: usize = 5;
+
+/// Rounds of the cutting-plane exchange of a fit: each round adds the positive real roots
+/// of N or M (points where |D|² would vanish or blow up between grid points) to the range
+/// grid and solves again.
+pub const FIT_CUT_ROUNDS: usize = 6;
+
+/// A root x of N(x) or M(x) (x = ω²) counts as real positive, i.e. on the imaginary axis in
+/// s, when `|Im x| ≤ FIT_AXIS_ROOT·|x|` and `Re x > 0`; the matching spectral factor would
+/// have a zero or pole within `FIT_AXIS_ROOT/2` relative of the jω axis. `1e-6` is far
+/// above the root error of a degree-5 polynomial (≈ ε·cond) and far below any useful
+/// damping.
+pub const FIT_AXIS_ROOT: f64 = 1e-6;

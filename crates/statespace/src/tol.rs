@@ -133,3 +133,23 @@ pub const HINF_MAX_ITERATIONS: usize = 30;
 /// that the minimal realization could only remove approximately. 10⁴·ε ≈ 2·10⁻¹² is far above
 /// the rounding of eigenvalue-based coefficients and far below any deliberate difference.
 pub const DEN_MATCH: f64 = 1.0e4 * EPS;
+
+/// Number of lightly damped poles whose damped frequency `|Im λ|` seeds the H∞ lower bound
+/// (besides `ω = 0`, `∞` and Bruinsma & Steinbuch's single test frequency). Each costs one
+/// `O(n²)` evaluation; more poles rarely help, the Hamiltonian iteration finds the rest.
+pub const HINF_TEST_POLES: usize = 8;
+
+/// The golden-section refinement of an H∞ peak stops when its bracket is narrower than
+/// `HINF_REFINE_WIDTH · ω`. `σ̄` is flat (quadratic) at a peak, so `ω` to `√ε = 2⁻²⁶` relative
+/// gives the peak value to `O(ε)`.
+pub const HINF_REFINE_WIDTH: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Maximum number of golden-section steps of one H∞ peak refinement: `0.618⁶⁰ ≈ 3·10⁻¹³`, enough
+/// to shrink any bracket below [`HINF_REFINE_WIDTH`] relative.
+pub const HINF_REFINE_STEPS: usize = 60;
+
+/// Points of the coarse logarithmic grid (from a decade below the smallest to a decade above
+/// the largest pole magnitude) that seeds the H∞ lower bound. 32 points cost `32·O(n²)`, a
+/// small fraction of one `O(n³)` Hamiltonian eigenvalue problem, and usually put the start
+/// within the peak's basin so that the first Hamiltonian already certifies the bound.
+pub const HINF_GRID_POINTS: usize = 32;

@@ -35,12 +35,7 @@ struct Part<'a> {
 
 /// Closes `diag(parts)` with the static wiring `k` (rows `(u₁…u_k, z)`, columns
 /// `(y₁…y_k, w)`), naming the new external channels.
-fn wire(
-    parts: &[&Uss],
-    k: Mat<f64>,
-    in_names: Vec<String>,
-    out_names: Vec<String>,
-) -> Result<Uss> {
+fn wire(parts: &[&Uss], k: Mat<f64>, in_names: Vec<String>, out_names: Vec<String>) -> Result<Uss> {
     let ms: Vec<&Ss> = parts.iter().map(|u| u.lft_matrix()).collect();
     let p = append(&ms)?;
     // Reorder to (d…, u…) → (e…, y…).
@@ -234,16 +229,10 @@ impl Uss {
         nd.as_mut().submatrix_mut(c, 0, m, r).copy_from(-(&di * &d21));
         nd.as_mut().submatrix_mut(c, r, m, p).copy_from(&di);
         let inv_m = Ss::with_time(na, nb, nc, nd, mm.time())?;
-        let in_names: Vec<String> = mm.input_names()[..r]
-            .iter()
-            .chain(self.output_names())
-            .cloned()
-            .collect();
-        let out_names: Vec<String> = mm.output_names()[..c]
-            .iter()
-            .chain(self.input_names())
-            .cloned()
-            .collect();
+        let in_names: Vec<String> =
+            mm.input_names()[..r].iter().chain(self.output_names()).cloned().collect();
+        let out_names: Vec<String> =
+            mm.output_names()[..c].iter().chain(self.input_names()).cloned().collect();
         let inv_m = inv_m.with_input_names(in_names)?.with_output_names(out_names)?;
         Uss::from_parts(inv_m, self.atoms().to_vec())
     }
@@ -334,16 +323,10 @@ pub fn star(p1: &Uss, p2: &Uss, nu: usize, ny: usize) -> Result<Uss> {
     for i in 0..q2 - ny {
         k[(nut + q1 - nu + i, l[1].y_off + ny + i)] = 1.0;
     }
-    let in_names: Vec<String> = p1.input_names()[..m1 - ny]
-        .iter()
-        .chain(&p2.input_names()[nu..])
-        .cloned()
-        .collect();
-    let out_names: Vec<String> = p1.output_names()[..q1 - nu]
-        .iter()
-        .chain(&p2.output_names()[ny..])
-        .cloned()
-        .collect();
+    let in_names: Vec<String> =
+        p1.input_names()[..m1 - ny].iter().chain(&p2.input_names()[nu..]).cloned().collect();
+    let out_names: Vec<String> =
+        p1.output_names()[..q1 - nu].iter().chain(&p2.output_names()[ny..]).cloned().collect();
     wire(&[p1, p2], k, in_names, out_names)
 }
 
@@ -396,7 +379,10 @@ pub fn uhconcat(parts: &[&Uss]) -> Result<Uss> {
     };
     let p = first.noutputs();
     if let Some(bad) = parts.iter().find(|u| u.noutputs() != p) {
-        return Err(dim_err("uhconcat", format!("output counts {p} and {} differ", bad.noutputs())));
+        return Err(dim_err(
+            "uhconcat",
+            format!("output counts {p} and {} differ", bad.noutputs()),
+        ));
     }
     let (l, ny, nu) = layout(parts);
     let mut k = Mat::<f64>::zeros(nu + p, ny + nu);
@@ -490,10 +476,7 @@ mod tests {
         let k3 = k2.times(&k).unwrap().plus(&k).unwrap();
         assert_eq!(k3.atoms().len(), 1);
         assert_eq!(k3.atoms()[0].reps, 4);
-        assert_eq!(
-            k3.structure().unwrap().blocks(),
-            &[dscale::Block::RepeatedReal { size: 4 }]
-        );
+        assert_eq!(k3.structure().unwrap().blocks(), &[dscale::Block::RepeatedReal { size: 4 }]);
         // k³ + k at k = 3 is 30.
         let v = crate::usubs(&k3, &[("k", crate::AtomValue::Real(3.0))]).unwrap();
         assert!((dc(&v) - 30.0).abs() < 1e-12);
@@ -506,9 +489,7 @@ mod tests {
         let v = crate::usubs(&inv, &[("k", crate::AtomValue::Real(2.5))]).unwrap();
         assert!((dc(&v) - 0.4).abs() < 1e-14);
         // 1/s in feedback with k: k-independent pole at −k.
-        let g = Uss::certain(
-            Ss::new(mat![[0.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap(),
-        );
+        let g = Uss::certain(Ss::new(mat![[0.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap());
         let cl = feedback(&g, &k, FeedbackSign::Negative).unwrap();
         let s = crate::usubs(&cl, &[("k", crate::AtomValue::Real(1.5))]).unwrap().to_ss().unwrap();
         let h = evalfr(&s, c64::new(0.0, 0.0)).unwrap();

@@ -124,7 +124,9 @@ impl Atom {
                 if !(lo.is_finite() && hi.is_finite() && lo < nominal && nominal < hi) {
                     return Err(bad(
                         name,
-                        format!("interval [{lo}, {hi}] must contain the nominal {nominal} strictly inside"),
+                        format!(
+                            "interval [{lo}, {hi}] must contain the nominal {nominal} strictly inside"
+                        ),
                     ));
                 }
                 (lo, hi)
@@ -187,10 +189,7 @@ impl Atom {
                 ));
             }
         };
-        Ok(Atom {
-            name: name.to_string(),
-            kind: AtomKind::Dynamics { rows, cols, bound, weight },
-        })
+        Ok(Atom { name: name.to_string(), kind: AtomKind::Dynamics { rows, cols, bound, weight } })
     }
 
     /// The atom's name.

@@ -115,9 +115,8 @@ fn delta_block(o: &Occurrence, v: &AtomValue, time: Time) -> Result<Ss> {
                     ),
                 ));
             }
-            time.check_same(sys.time()).or_else(|e| {
-                if sys.nstates() == 0 { Ok(time) } else { Err(e) }
-            })?;
+            time.check_same(sys.time())
+                .or_else(|e| if sys.nstates() == 0 { Ok(time) } else { Err(e) })?;
             let scaled = statespace::interconnect::scale(sys, 1.0 / bound)?;
             let copies: Vec<&Ss> = std::iter::repeat_n(&scaled, o.reps).collect();
             Ok(append(&copies)?)
@@ -202,8 +201,7 @@ pub fn usubs(u: &Uss, values: &[(&str, AtomValue)]) -> Result<Uss> {
         return Ok(u.clone());
     }
     let inputs: Vec<usize> = sub_in.into_iter().chain(rest_in).chain(r..m.ninputs()).collect();
-    let outputs: Vec<usize> =
-        sub_out.into_iter().chain(rest_out).chain(c..m.noutputs()).collect();
+    let outputs: Vec<usize> = sub_out.into_iter().chain(rest_out).chain(c..m.noutputs()).collect();
     let mp = select(m, &outputs, &inputs)?;
     let refs: Vec<&Ss> = blocks.iter().collect();
     let delta = append(&refs)?;

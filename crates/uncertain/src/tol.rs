@@ -9,11 +9,13 @@
 /// meaningful difference between two uncertainty descriptions.
 pub const ATOM_MATCH: f64 = 1e-12;
 
-/// A complex number counts as real (phase 0 or π) in the all-pass interpolation of a
-/// destabilising perturbation when `|Im z| ≤ ALLPASS_REAL · |z|`: below this the first-order
-/// all-pass `(α − s)/(α + s)` would need α beyond `1/ALLPASS_REAL · ω`, i.e. a pole far above
-/// every frequency of interest, and the constant `±|z|` is as good to working accuracy.
-pub const ALLPASS_REAL: f64 = 1e-10;
+/// A complex value z = |z|e^{jφ} is interpolated by the constant ±|z| instead of a
+/// first-order all-pass `±|z|(α − s)/(α + s)` when its phase is within `2·ALLPASS_RATIO`
+/// rad of 0 or π. Such phases need a corner α outside `[ALLPASS_RATIO·ω₀, ω₀/ALLPASS_RATIO]`:
+/// a pole so slow that the stability test cannot tell it from the imaginary axis, or so fast
+/// that it is numerically a constant. The phase error of the constant (≤ 2e-6 rad) only moves
+/// the destabilising scale found by the line search, which is certified by poles anyway.
+pub const ALLPASS_RATIO: f64 = 1e-6;
 
 /// Number of equally spaced scales `t ∈ (0, t_max]` at which the destabilisation line search
 /// of `robstab` first checks closed-loop stability before bisecting the first unstable cell.

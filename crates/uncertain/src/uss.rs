@@ -244,8 +244,7 @@ impl Uss {
             });
         }
         let r = self.delta_rows();
-        let all: Vec<String> =
-            self.m.input_names()[..r].iter().cloned().chain(names).collect();
+        let all: Vec<String> = self.m.input_names()[..r].iter().cloned().chain(names).collect();
         let m = self.m.with_input_names(all)?;
         Ok(Uss { m, atoms: self.atoms })
     }
@@ -266,8 +265,7 @@ impl Uss {
             });
         }
         let c = self.delta_cols();
-        let all: Vec<String> =
-            self.m.output_names()[..c].iter().cloned().chain(names).collect();
+        let all: Vec<String> = self.m.output_names()[..c].iter().cloned().chain(names).collect();
         let m = self.m.with_output_names(all)?;
         Ok(Uss { m, atoms: self.atoms })
     }

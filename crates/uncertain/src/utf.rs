@@ -187,10 +187,9 @@ mod tests {
     #[test]
     fn certain_coefficients_give_the_tf() {
         let g = utf(&[2.0.into(), 1.0.into()], &[2.0.into(), 3.0.into(), 4.0.into()]).unwrap();
-        let direct = tf_to_ss(
-            &Tf::siso(Poly::new(vec![2.0, 1.0]), Poly::new(vec![2.0, 3.0, 4.0])).unwrap(),
-        )
-        .unwrap();
+        let direct =
+            tf_to_ss(&Tf::siso(Poly::new(vec![2.0, 1.0]), Poly::new(vec![2.0, 3.0, 4.0])).unwrap())
+                .unwrap();
         let s = g.to_ss().unwrap();
         for w in [0.0, 0.3, 2.0, 17.0] {
             assert!((resp(&s, w) - resp(&direct, w)).norm() < 1e-12);

@@ -337,7 +337,7 @@ mod tests {
         let e = read_mat(&bytes, "C").unwrap_err();
         assert_eq!(e, "no variable `C` in the .mat file; it holds: B, A");
         assert!(read_mat(&bytes[..100], "A").unwrap_err().contains("128-byte header"));
-        assert!(read_mat(&bytes[..200], "A").unwrap_err().contains("truncated"));
+        assert!(read_mat(&bytes[..190], "A").unwrap_err().contains("truncated"));
     }
 
     #[test]

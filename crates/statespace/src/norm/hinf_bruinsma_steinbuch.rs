@@ -22,16 +22,20 @@
 //! matrix and a quadratically convergent algorithm for computing its L∞-norm", *Systems &
 //! Control Letters* 15(1):1–7, 1990, and of SLICOT `AB13DD`.
 //!
-//! 1. Lower bound `γ_lb = max σ̄(G(jω))` over `ω ∈ {0, ∞}` and the pole-based test frequencies
-//!    `|λᵢ|` and `|Im λᵢ|` of every pole `λᵢ` (this puts a test point on every resonance, so
-//!    lightly damped peaks are found in the first step).
+//! 1. Lower bound `γ_lb = max σ̄(G(jω))` over `ω ∈ {0, ∞}`, Bruinsma & Steinbuch's pole-based
+//!    test frequency, and the damped frequencies `|Im λ|` of the most lightly damped poles (a
+//!    test point on every dominant resonance); the best resonance is then refined by a
+//!    golden-section search within its half-power width `|Re λ|`. A coarse logarithmic grid
+//!    ([`tol::HINF_GRID_POINTS`] points) adds candidates for broad peaks away from resonances.
 //! 2. With `γ = (1 + 2·tol)·γ_lb`, compute the eigenvalues of `H(γ)` and keep the purely
 //!    imaginary ones `jω₁ < … < jω_k` (`ωᵢ ≥ 0`). None: `γ` is an upper bound, stop.
 //! 3. Otherwise the intervals `[ωᵢ, ωᵢ₊₁]` contain the frequencies where `σ̄ > γ`; evaluate
-//!    `σ̄` at all midpoints, set `γ_lb` to the largest value and go to 2.
+//!    `σ̄` at all midpoints, set `γ_lb` to the largest value (refined by golden-section search
+//!    inside its interval) and go to 2.
 //!
 //! Near a peak the midpoints converge quadratically to the peak frequency, so a few (2–5)
-//! eigenvalue problems of order `2n` suffice. `R⁻¹` and `S⁻¹` are formed from the SVD of `D`
+//! eigenvalue problems of order `2n` suffice; with the local refinement (cheap: `O(n²)` per
+//! point on the Hessenberg form) the first or second one usually certifies the bound. `R⁻¹` and `S⁻¹` are formed from the SVD of `D`
 //! with `γ² − σᵢ² = (γ − σᵢ)(γ + σᵢ)`, which is exact to rounding even when `γ ≈ σ̄(D)`.
 //!
 //! Discrete-time models are mapped to continuous time by the bilinear (Cayley) transform
@@ -359,21 +363,74 @@ fn cayley(
     Ss::new(ac, bc, ccm, dc)
 }
 
-/// Pole-based test frequencies: `|λ|` of every pole and `|Im λ|` of every complex pole.
-fn test_frequencies(poles: &[c64]) -> Vec<f64> {
-    let mut w = Vec::with_capacity(2 * poles.len());
-    for l in poles {
-        let r = l.norm();
-        if r.is_finite() && r > 0.0 {
-            w.push(r);
+/// Pole-based test frequencies `(ω, half-width)`: `|Im λ|` of the
+/// [`tol::HINF_TEST_POLES`] complex poles with the smallest damping ratio `−Re λ/|λ|` (the
+/// resonances), and `|λ|` of the pole maximising Bruinsma & Steinbuch's
+/// `|Im λ/(Re λ·|λ|)|` (or the largest real pole magnitude when all are real). The half-width
+/// `|Re λ|` is the width of the resonance, used to bracket the local refinement.
+fn test_frequencies(poles: &[c64]) -> Vec<(f64, f64)> {
+    let finite: Vec<c64> =
+        poles.iter().copied().filter(|l| l.re.is_finite() && l.im.is_finite()).collect();
+    let mut complex: Vec<c64> = finite.iter().copied().filter(|l| l.im > 0.0).collect();
+    complex.sort_by(|x, y| (-x.re / x.norm()).total_cmp(&(-y.re / y.norm())));
+    let mut w: Vec<(f64, f64)> =
+        complex.iter().take(tol::HINF_TEST_POLES).map(|l| (l.im, l.re.abs())).collect();
+    let bs = if complex.is_empty() {
+        finite.iter().copied().max_by(|x, y| x.norm().total_cmp(&y.norm()))
+    } else {
+        complex.iter().copied().max_by(|x, y| {
+            (x.im / (x.re * x.norm())).abs().total_cmp(&(y.im / (y.re * y.norm())).abs())
+        })
+    };
+    if let Some(l) = bs
+        && l.norm() > 0.0
+    {
+        w.push((l.norm(), l.re.abs()));
+    }
+    w
+}
+
+/// Golden-section search for a local maximum of `f` on `[lo, hi]`, returning the best point
+/// seen if it beats `(best, best_w)`. Stops when the bracket is narrower than
+/// [`tol::HINF_REFINE_WIDTH`]` · max(|ω|, width₀·ε)` or after [`tol::HINF_REFINE_STEPS`]
+/// evaluations. Every value returned is an attained `σ̄`, so this only ever tightens the lower
+/// bound.
+fn refine(
+    f: &mut impl FnMut(f64) -> Result<f64>,
+    lo: f64,
+    hi: f64,
+    mut best: f64,
+    mut best_w: f64,
+) -> Result<(f64, f64)> {
+    let lo = lo.max(0.0);
+    if !(hi.is_finite() && hi > lo) {
+        return Ok((best, best_w));
+    }
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let mut x1 = b - ratio * (b - a);
+    let mut x2 = a + ratio * (b - a);
+    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
+    for _ in 0..tol::HINF_REFINE_STEPS {
+        if (b - a) <= tol::HINF_REFINE_WIDTH * x1.abs().max(x2.abs()) {
+            break;
         }
-        if l.im != 0.0 && l.im.is_finite() {
-            w.push(l.im.abs());
+        if f1 >= f2 {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - ratio * (b - a);
+            f1 = f(x1)?;
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + ratio * (b - a);
+            f2 = f(x2)?;
         }
     }
-    w.sort_by(f64::total_cmp);
-    w.dedup();
-    w
+    for (v, x) in [(f1, x1), (f2, x2)] {
+        if v > best {
+            (best, best_w) = (v, x);
+        }
+    }
+    Ok((best, best_w))
 }
 
 /// The γ iteration on the continuous-time problem; `eval(ω_c)` is `σ̄` at continuous
@@ -389,11 +446,39 @@ fn iterate(
     // Step 1: lower bound from ω = ∞, ω = 0 and the pole frequencies.
     let mut lower = eval(f64::INFINITY)?;
     let mut peak = f64::INFINITY;
-    for w in std::iter::once(0.0).chain(test_frequencies(poles)) {
+    let mut bracket = None;
+    let mut candidates: Vec<(f64, f64, f64)> =
+        test_frequencies(poles).into_iter().map(|(w, h)| (w, w - 2.0 * h, w + 2.0 * h)).collect();
+    // A coarse logarithmic grid over the pole magnitudes, a decade beyond each end, catches
+    // broad peaks away from any resonance; each point is bracketed by its neighbours.
+    let mags: Vec<f64> =
+        poles.iter().map(|l| l.norm()).filter(|r| r.is_finite() && *r > 0.0).collect();
+    if let (Some(lo), Some(hi)) =
+        (mags.iter().copied().reduce(f64::min), mags.iter().copied().reduce(f64::max))
+    {
+        let k = tol::HINF_GRID_POINTS;
+        let (a, b) = (lo.log10() - 1.0, hi.log10() + 1.0);
+        let grid: Vec<f64> =
+            (0..k).map(|i| 10f64.powf(a + (b - a) * i as f64 / (k - 1) as f64)).collect();
+        candidates.push((0.0, 0.0, grid[0]));
+        for i in 0..k {
+            let left = if i == 0 { 0.0 } else { grid[i - 1] };
+            let right = grid.get(i + 1).copied().unwrap_or(2.0 * grid[i]);
+            candidates.push((grid[i], left, right));
+        }
+    } else {
+        candidates.push((0.0, 0.0, 0.0));
+    }
+    for (w, lo, hi) in candidates {
         let s = eval(w)?;
         if s > lower {
             (lower, peak) = (s, w);
+            bracket = Some((lo, hi));
         }
+    }
+    // Refine the best resonance locally, so that the first Hamiltonian usually certifies it.
+    if let Some((lo, hi)) = bracket {
+        (lower, peak) = refine(&mut eval, lo, hi, lower, peak)?;
     }
     if lower == 0.0 {
         // G vanished (to the last bit) at every test point. A nonzero strictly proper entry
@@ -432,12 +517,16 @@ fn iterate(
         let w = ham.imaginary_frequencies(gamma)?;
         let mut best = lower;
         let mut best_w = peak;
+        let mut best_pair = None;
         for pair in w.windows(2) {
             let mid = 0.5 * (pair[0] + pair[1]);
             let s = eval(mid)?;
             if s > best {
-                (best, best_w) = (s, mid);
+                (best, best_w, best_pair) = (s, mid, Some((pair[0], pair[1])));
             }
+        }
+        if let Some((lo, hi)) = best_pair {
+            (best, best_w) = refine(&mut eval, lo, hi, best, best_w)?;
         }
         if w.is_empty() || best <= lower {
             // No imaginary eigenvalue, or only rounding-level intervals that no midpoint
