@@ -1,4 +1,4 @@
-//! The `dkit` binary's exit codes: 0 clean, 1 errors (or jobs not run), 2 usage.
+//! The `dkit` binary's exit codes: 0 clean, 1 errors (or a failed job), 2 usage.
 
 use std::path::Path;
 use std::process::Command;
@@ -48,10 +48,13 @@ fn usage_errors_exit_2() {
 }
 
 #[test]
-fn run_says_execution_is_not_available() {
-    let (code, out, err) = dkit(&["run", "dsl-examples/primitives.mu", "--json"]);
-    assert_eq!(code, 1);
-    assert_eq!(out, "", "no fake report on stdout");
-    assert!(err.contains("job execution is not available yet"), "{err}");
-    assert!(err.contains("n (hinfnorm)"), "{err}");
+fn run_exits_0_when_every_job_succeeds_and_1_when_one_fails() {
+    let (code, out, err) = dkit(&["run", "dsl-examples/primitives.mu", "--json", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with('{') && out.contains("\"name\": \"n\""), "{out}");
+    let (code, _, err) = dkit(&["run", "dsl-examples/joint_mixsyn.mu", "--quiet"]);
+    assert_eq!(code, 1, "musyn is not available yet");
+    assert!(err.contains("not available yet"), "{err}");
+    assert_eq!(dkit(&["run", "tests/bad-input/025-ss-b-rows.mu"]).0, 1);
+    assert_eq!(dkit(&["run"]).0, 2);
 }

@@ -9,12 +9,15 @@
 //! * [`upper_lmi`] — the exact LMI bounds [`upper_bound_lmi`] (D for complex structures,
 //!   D–G of [`upper_mixed`] with real blocks), SDPs solved with clarabel on the BLAS/LAPACK
 //!   symbols of `lapack-faer`.
+//! * [`fit`] — D-scale fitting: log-Chebyshev LP fit of |D(jω)| and spectral factorisation
+//!   to a stable, minimum-phase D(s) ([`fit_magnitude`], [`fit_scalings`]).
 //! * [`tol`] — every tolerance of the crate.
 //!
 //! Architecture invariant: `dscale` is the only crate that depends on clarabel.
 
 pub mod bound;
 pub mod error;
+pub mod fit;
 mod hermitian;
 mod lmi;
 pub mod scalings;
@@ -29,6 +32,7 @@ use lapack_faer as _;
 
 pub use bound::{SdpFailure, SolverStatus, UpperBound, UpperMethod};
 pub use error::DscaleError;
+pub use fit::{BlockFit, DFit, FitOptions, FitOrder, ScalarFit, fit_magnitude, fit_scalings};
 pub use scalings::{GScalings, Scalings, certify};
 pub use structure::{Block, BlockStructure};
 pub use upper_lmi::{LmiOptions, upper_bound_lmi};

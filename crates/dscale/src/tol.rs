@@ -158,3 +158,10 @@ pub const FIT_CUT_ROUNDS: usize = 6;
 /// above the root error of a degree-5 polynomial (≈ ε·cond) and far below any useful
 /// damping.
 pub const FIT_AXIS_ROOT: f64 = 1e-6;
+
+/// Factor by which the band of a fit's range points (off the data, see
+/// [`FIT_RANGE_DECADES`]) is wider than the range of the data, on |D|²:
+/// `[min y / FIT_RANGE_SLACK, max y · FIT_RANGE_SLACK]`. The data often has not flattened at
+/// the ends of the grid (the true D keeps rising or falling); a factor 10 on |D| leaves room
+/// for that while still keeping N and M positive and D from blowing up off the grid.
+pub const FIT_RANGE_SLACK: f64 = 100.0;

@@ -36,8 +36,8 @@ pub mod syntax;
 pub mod tol;
 
 pub use check::{Program, check};
-pub use jobs::{RunOutput, run_program};
 pub use diagnostic::{Diagnostic, Severity, has_errors};
+pub use jobs::{RunOutput, run_program};
 pub use syntax::ast;
 pub use syntax::lines::{LineCol, LineIndex};
 pub use syntax::parser::{Parse, parse};

@@ -203,10 +203,10 @@ pub fn lower_bound_power(
         if better {
             best = Some(cand);
         }
-        if let (Some(t), Some(b)) = (opts.target, &best) {
-            if b.bound >= t * (1.0 - ptol.max(tol::EPS.sqrt())) {
-                break;
-            }
+        if let (Some(t), Some(b)) = (opts.target, &best)
+            && b.bound >= t * (1.0 - ptol.max(tol::EPS.sqrt()))
+        {
+            break;
         }
     }
     let Some(best) = best else { return Ok(zero_result(&layout, m.nrows())) };
@@ -369,7 +369,7 @@ fn matvec_adj(m: MatRef<'_, c64>, z: &[c64]) -> Vec<c64> {
 fn scalar_q(kind: Kind, a: &[c64], w: &[c64]) -> c64 {
     let zeta = dot(a, w);
     let r = zeta.norm();
-    if !(r > tol::TINY_BLOCK * vnorm(a) * vnorm(w)) || r == 0.0 {
+    if r.is_nan() || r <= tol::TINY_BLOCK * vnorm(a) * vnorm(w) || r == 0.0 {
         return c64::ONE;
     }
     let q = zeta / r;
@@ -588,11 +588,12 @@ impl Layout {
         if !self.has_real {
             let qm = self.q_matrix(&q, nc, c64::ONE, true);
             let qmax = self.q_max_norm(&q, true);
-            if let Some(lam) = dominant_eigenvalue(m, qm.as_ref())? {
-                if lam.norm() > 0.0 && qmax > 0.0 {
-                    let delta = scaled(&qm, lam.conj() / lam.norm_sqr());
-                    best = (lam.norm() / qmax, delta, run.converged);
-                }
+            if let Some(lam) = dominant_eigenvalue(m, qm.as_ref())?
+                && lam.norm() > 0.0
+                && qmax > 0.0
+            {
+                let delta = scaled(&qm, lam.conj() / lam.norm_sqr());
+                best = (lam.norm() / qmax, delta, run.converged);
             }
             return Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors });
         }
@@ -628,11 +629,12 @@ impl Layout {
         if self.has_complex {
             let qc = self.q_matrix(&q, nc, c64::ONE, false);
             let qcmax = self.q_max_norm(&q, false);
-            if let Some(lam) = dominant_eigenvalue(m, qc.as_ref())? {
-                if qcmax > 0.0 && lam.norm() / qcmax > best.0 {
-                    let delta = scaled(&qc, lam.conj() / lam.norm_sqr());
-                    best = (lam.norm() / qcmax, delta, false);
-                }
+            if let Some(lam) = dominant_eigenvalue(m, qc.as_ref())?
+                && qcmax > 0.0
+                && lam.norm() / qcmax > best.0
+            {
+                let delta = scaled(&qc, lam.conj() / lam.norm_sqr());
+                best = (lam.norm() / qcmax, delta, false);
             }
         }
         Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors })
@@ -650,13 +652,87 @@ impl Layout {
         if qmax == 0.0 {
             return Ok(None);
         }
-        match self.phase_polish(m, q, nc)? {
-            Some((lam, phase, true)) if lam.norm() > 0.0 => {
-                let qm = self.q_matrix(q, nc, phase, true);
-                Ok(Some((lam.re.abs() / qmax, scaled(&qm, c64::new(1.0 / lam.re, 0.0)))))
-            }
-            _ => Ok(None),
+        if let Some((lam, phase, true)) = self.phase_polish(m, q, nc)?
+            && lam.norm() > 0.0
+        {
+            let qm = self.q_matrix(q, nc, phase, true);
+            return Ok(Some((lam.re.abs() / qmax, scaled(&qm, c64::new(1.0 / lam.re, 0.0)))));
         }
+        if self.has_complex {
+            return Ok(None);
+        }
+        // Only real blocks: nothing rotates, so free one real scalar at a time and solve
+        // Im λ(qₖ) = 0 for it by the secant method inside [−1, 1].
+        let mut best: Option<(f64, Mat<c64>)> = None;
+        for (k, slot) in self.slots.iter().enumerate() {
+            if slot.kind != Kind::Real {
+                continue;
+            }
+            if let Some((lam, qk)) = self.real_polish(m, q, nc, k)? {
+                let mut qq = q.to_vec();
+                qq[k] = qk;
+                let qmax = self.q_max_norm(&qq, true);
+                let bound = lam.re.abs() / qmax;
+                if qmax > 0.0 && best.as_ref().is_none_or(|b| bound > b.0) {
+                    let qm = self.q_matrix(&qq, nc, c64::ONE, true);
+                    best = Some((bound, scaled(&qm, c64::new(1.0 / lam.re, 0.0))));
+                }
+            }
+        }
+        Ok(best)
+    }
+
+    /// Secant iteration on the real scalar of block `k` (clamped to [−1, 1]) so that the
+    /// dominant eigenvalue of MQ, tracked from the current Q, becomes real. Returns the real
+    /// eigenvalue and the block's new Q.
+    fn real_polish(
+        &self,
+        m: MatRef<'_, c64>,
+        q: &[BlockQ],
+        nc: usize,
+        k: usize,
+    ) -> Result<Option<(c64, BlockQ)>, MuError> {
+        let mut qq = q.to_vec();
+        let mut eig_at = |x: f64| -> Result<Vec<c64>, MuError> {
+            qq[k] = BlockQ::Scalar(c64::new(x, 0.0));
+            let qm = self.q_matrix(&qq, nc, c64::ONE, true);
+            eigenvalues(m, qm.as_ref())
+        };
+        let is_real = |l: c64| l.im.abs() <= tol::REAL_EIGENVALUE * l.norm();
+        let x0 = match &q[k] {
+            BlockQ::Scalar(x) => x.re,
+            BlockQ::Full { .. } => return Ok(None),
+        };
+        let ev = eig_at(x0)?;
+        let Some(mut lam) = ev.iter().max_by(|a, b| a.norm().total_cmp(&b.norm())).copied() else {
+            return Ok(None);
+        };
+        if lam.norm() == 0.0 {
+            return Ok(None);
+        }
+        let (mut xa, mut ga) = (x0, lam.im);
+        let mut xb = if x0 > 0.0 { x0 - 0.5 } else { x0 + 0.5 };
+        for _ in 0..tol::PHASE_POLISH_STEPS {
+            let ev = eig_at(xb)?;
+            let Some(l) =
+                ev.iter().min_by(|a, b| (**a - lam).norm().total_cmp(&(**b - lam).norm())).copied()
+            else {
+                return Ok(None);
+            };
+            lam = l;
+            if is_real(l) && l.norm() > 0.0 {
+                return Ok(Some((l, BlockQ::Scalar(c64::new(xb, 0.0)))));
+            }
+            let denom = l.im - ga;
+            let next =
+                if denom.abs() > tol::EPS * l.norm() { xb - l.im * (xb - xa) / denom } else { -xb };
+            (xa, ga) = (xb, l.im);
+            xb = next.clamp(-1.0, 1.0);
+            if xb == xa {
+                return Ok(None);
+            }
+        }
+        Ok(None)
     }
 
     /// Secant iteration on the common phase φ of the complex blocks so that the eigenvalue of

@@ -156,8 +156,9 @@ pub struct MuSweep {
 /// let g = Ss::new(mat![[-1.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
 /// let s = BlockStructure::from_matlab(&[[1, 1]]).unwrap();
 /// let r = mussv_system(&g, &s, Some(&[0.0, 1.0, 10.0]), &SweepOptions::default()).unwrap();
-/// assert!((r.peak_upper - 1.0).abs() < 1e-9 && r.peak_frequency == 0.0);
-/// assert!((r.upper[1] - 0.5f64.sqrt()).abs() < 1e-9);
+/// assert!((r.peak_upper - 1.0).abs() < 1e-9 && r.peak_frequency < 1e-3);
+/// let k = r.omega.iter().position(|w| *w == 1.0).unwrap();
+/// assert!((r.upper[k] - 0.5f64.sqrt()).abs() < 1e-9);
 /// ```
 #[doc(alias = "mussv")]
 pub fn mussv_system(
@@ -296,12 +297,11 @@ impl Context<'_> {
         let Some(k) = argmax(points.iter().map(|p| p.1.upper)) else { return Ok(0) };
         let lo = points[k.saturating_sub(1)].0;
         let hi = points[(k + 1).min(points.len() - 1)].0;
-        if !(hi > lo) {
+        if hi.is_nan() || lo.is_nan() || hi <= lo {
             return Ok(0);
         }
         let logscale = matches!(self.time, Time::Continuous) && lo > 0.0;
-        let (to_x, to_w): (fn(f64) -> f64, fn(f64) -> f64) =
-            if logscale { (f64::ln, f64::exp) } else { (|w| w, |x| x) };
+        let (to_x, to_w): (Map, Map) = if logscale { (f64::ln, f64::exp) } else { (|w| w, |x| x) };
         let (mut a, mut b) = (to_x(lo), to_x(hi));
         let inv_phi = (5f64.sqrt() - 1.0) / 2.0;
         let base = points.len();
@@ -339,6 +339,9 @@ impl Context<'_> {
         Ok(n)
     }
 }
+
+/// A change of variable ω ↔ x of the refinement.
+type Map = fn(f64) -> f64;
 
 fn argmax(v: impl Iterator<Item = f64>) -> Option<usize> {
     v.enumerate().max_by(|a, b| a.1.total_cmp(&b.1)).map(|(k, _)| k)

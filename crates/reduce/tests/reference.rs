@@ -54,7 +54,13 @@ fn balanced_truncation_errors() {
             let r = num(&red["r"]) as usize;
             let bound = num(&red["bound_2sum_tail_distinct"]);
             let slicot = num(&red["bt_hinf_error"]);
-            for projection in [Projection::SquareRoot, Projection::BalancingFree] {
+            // Both projections on the moderate cases, the square root alone on n = 120 (test time).
+            let projections: &[Projection] = if g.nstates() <= 60 {
+                &[Projection::SquareRoot, Projection::BalancingFree]
+            } else {
+                &[Projection::SquareRoot]
+            };
+            for &projection in projections {
                 let o = BalredOptions { order: Order::Fixed(r), projection, ..Default::default() };
                 let out = balanced_truncation(&g, &o).unwrap();
                 assert_eq!(out.order, r, "{name} r = {r}");

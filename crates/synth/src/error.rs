@@ -149,6 +149,41 @@ pub enum SynthError {
         /// Solver status or error, rendered.
         detail: String,
     },
+    /// The block structure of a μ-synthesis problem does not fit the plant.
+    #[error(
+        "block structure needs a Δ with {delta_rows} rows and {delta_cols} columns, but P has {inputs} inputs and {outputs} outputs with ncon = {ncon}, nmeas = {nmeas} (P must have Σrᵢ + ncon inputs and Σcᵢ + nmeas outputs)"
+    )]
+    StructureMismatch {
+        /// Σ rᵢ: rows of Δ (the plant's Δ/performance inputs).
+        delta_rows: usize,
+        /// Σ cᵢ: columns of Δ (the plant's Δ/performance outputs).
+        delta_cols: usize,
+        /// Plant inputs.
+        inputs: usize,
+        /// Plant outputs.
+        outputs: usize,
+        /// Controls.
+        ncon: usize,
+        /// Measurements.
+        nmeas: usize,
+    },
+    /// A requested feature is not implemented.
+    #[error("{what} is not available: {detail}")]
+    NotAvailable {
+        /// The feature.
+        what: &'static str,
+        /// What to do instead.
+        detail: &'static str,
+    },
+    /// A μ bound computation failed.
+    #[error(transparent)]
+    Mu(#[from] mu::MuError),
+    /// A D-scaling (fit) computation failed.
+    #[error(transparent)]
+    Dscale(#[from] dscale::DscaleError),
+    /// A controller reduction failed.
+    #[error(transparent)]
+    Reduce(#[from] reduce::ReduceError),
     /// A Riccati solve failed for a reason other than infeasibility of `γ`.
     #[error(transparent)]
     Riccati(#[from] RiccatiError),

@@ -32,6 +32,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef};
 use lapack_faer as _;
 use statespace::interconnect::lft_lower;
@@ -206,7 +207,7 @@ impl GaLmis<'_> {
 
     /// Adds `−Tᵀ M(R, γ) T − t I ⪰ 0` etc. `gamma`: `Some(γ)` fixes it, `None` makes it
     /// the variable `2·nsym`. `t_var`: index of the strictness variable, if any.
-    fn build(&self, sdp: &mut Sdp, gamma: Option<f64>, t_var: Option<usize>, bound: f64) {
+    fn build(&self, sdp: &mut Sdp, gamma: Option<f64>, t_var: Option<usize>, margin: f64, bound: f64) {
         let p = self.p;
         let (n, m1, p1) = (p.n(), p.m1(), p.p1());
         let ns = self.nsym();
@@ -291,7 +292,7 @@ impl GaLmis<'_> {
             }
             terms2.push((ns + k, -project(&m, self.ns.as_ref(), p1)));
         }
-        let (f01, f02) = match gamma {
+        let (mut f01, mut f02) = match gamma {
             Some(g) => (-(&pc1 + &pg1 * g), -(&pc2 + &pg2 * g)),
             None => {
                 terms1.push((gvar, -pg1));
@@ -299,6 +300,12 @@ impl GaLmis<'_> {
                 (-pc1, -pc2)
             }
         };
+        for i in 0..k1 {
+            f01[(i, i)] -= margin;
+        }
+        for i in 0..k2 {
+            f02[(i, i)] -= margin;
+        }
         if let Some(t) = t_var {
             terms1.push((t, -Mat::<f64>::identity(k1, k1)));
             terms2.push((t, -Mat::<f64>::identity(k2, k2)));
@@ -310,6 +317,9 @@ impl GaLmis<'_> {
         for i in 0..n {
             f03[(i, n + i)] = 1.0;
             f03[(n + i, i)] = 1.0;
+        }
+        for i in 0..2 * n {
+            f03[(i, i)] -= margin;
         }
         let mut terms3: Vec<(usize, Mat<f64>)> = Vec::new();
         for (k, &(i, j)) in basis.iter().enumerate() {
@@ -363,7 +373,7 @@ pub(crate) fn lmi_method(
         Some((lo, hi)) if lo == hi => (lo, hi),
         _ => {
             let mut sdp = Sdp::new(2 * nsym + 1);
-            lmis.build(&mut sdp, None, None, bound);
+            lmis.build(&mut sdp, None, None, 0.0, bound);
             sdp.add_nonnegative(&[(2 * nsym, 1.0)], 0.0);
             let mut q = vec![0.0; 2 * nsym + 1];
             q[2 * nsym] = 1.0;
@@ -459,7 +469,7 @@ fn controller_at(
     let nsym = lmis.nsym();
     let t = 2 * nsym; // γ is fixed, so its slot holds the strictness t
     let mut sdp = Sdp::new(t + 1);
-    lmis.build(&mut sdp, Some(gamma), Some(t), bound);
+    lmis.build(&mut sdp, Some(gamma), Some(t), 0.0, bound);
     sdp.add_nonnegative(&[(t, -1.0)], gamma); // t ≤ γ keeps the objective bounded
     let mut q = vec![0.0; t + 1];
     q[t] = -1.0;
@@ -467,6 +477,20 @@ fn controller_at(
     if !res.ok() || res.z[t] <= 0.0 {
         return Ok(Err(Infeasibility::Lmi { detail: format!("{:?}, strictness {:e}", res.status, res.z.get(t).copied().unwrap_or(f64::NAN)) }));
     }
+    // The most strictly feasible (R, S) tend to be huge; at half that strictness take the
+    // smallest trace(R) + trace(S), which keeps X_cl (and the controller) well scaled.
+    let tstar = res.z[t];
+    let mut sdp = Sdp::new(t + 1);
+    lmis.build(&mut sdp, Some(gamma), None, tol::LMI_MARGIN_FRACTION * tstar, bound);
+    let mut q = vec![0.0; t + 1];
+    for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
+        if i == j {
+            q[k] = 1.0;
+            q[nsym + k] = 1.0;
+        }
+    }
+    let res2 = sdp.solve(&q)?;
+    let res = if res2.ok() { res2 } else { res };
     let r = sym_from(&res.z, n, 0);
     let s = sym_from(&res.z, n, nsym);
     // X_cl = [[S, N], [N, N]], N = S − R⁻¹.
@@ -571,4 +595,56 @@ fn controller_at(
         d: th.submatrix(n, n, m2, p2).to_owned(),
     };
     Ok(Ok((k, r, s)))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{HinfMethod, HinfOptions, HinfProblem, SynthError, hinfsyn};
+    use faer::Mat;
+    use statespace::Ss;
+    use statespace::analysis::is_stable;
+    use statespace::norm::hinfnorm;
+    use testkit::strategies::{random_mat, random_stable, rng};
+
+    fn plant(seed: u64, n: usize, d12: f64) -> Ss {
+        let mut r = rng(seed);
+        let a = random_stable(&mut r, n);
+        let b = random_mat(&mut r, n, 3);
+        let c = random_mat(&mut r, 3, n);
+        let mut d = Mat::<f64>::zeros(3, 3);
+        d[(1, 2)] = d12; // D12 = [0; d12]
+        d[(2, 1)] = 1.0; // D21 = [0 1]
+        d[(0, 0)] = 0.1; // D11 ≠ 0
+        Ss::new(a, b, c, d).unwrap()
+    }
+
+    #[test]
+    fn lmi_agrees_with_riccati() {
+        for seed in 0..3u64 {
+            let p = plant(seed, 3, 1.0);
+            let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
+            let ric = hinfsyn(&prob, &HinfOptions::default()).unwrap();
+            let lmi = hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() })
+                .unwrap_or_else(|e| panic!("seed {seed}: {e} (Riccati γ = {})", ric.gamma));
+            assert_eq!(lmi.method, HinfMethod::Lmi);
+            assert!((lmi.gamma - ric.gamma).abs() <= 1e-2 * ric.gamma, "seed {seed}: LMI {} vs Riccati {}", lmi.gamma, ric.gamma);
+            assert!(is_stable(&lmi.closed_loop).unwrap());
+            let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
+            assert!(h <= lmi.gamma * (1.0 + 1e-6), "seed {seed}: ‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
+            assert!(lmi.rho_xy < lmi.gamma * lmi.gamma * (1.0 + 1e-6));
+        }
+    }
+
+    #[test]
+    fn lmi_handles_a_singular_d12() {
+        // D12 = 0: the Riccati method refuses, the LMI method still finds a controller.
+        let p = plant(5, 2, 0.0);
+        let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
+        let e = hinfsyn(&prob, &HinfOptions::default()).unwrap_err();
+        assert!(matches!(e, SynthError::D12RankDeficient { .. }), "{e}");
+        let lmi = hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() }).unwrap();
+        assert!(is_stable(&lmi.closed_loop).unwrap());
+        let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
+        assert!(h <= lmi.gamma * (1.0 + 1e-6), "‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
+    }
 }

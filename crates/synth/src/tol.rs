@@ -99,3 +99,32 @@ pub const LMI_BOUND: f64 = 1e6;
 /// strictness of the closed-loop bounded-real inequality: a small penalty keeps the
 /// controller matrices from growing along directions that do not improve strictness.
 pub const LMI_CONTROLLER_REG: f64 = 1e-3;
+
+/// Default relative-improvement tolerance of `musyn` (`MusynOptions::tol`): D-K iteration
+/// stops when the best peak μ has improved by less than this fraction over the last
+/// [`MUSYN_STALL_WINDOW`] iterations. D-K is not monotone and its late iterations gain a few
+/// tenths of a per cent each; 0.5 % over three iterations stops once they no longer pay for
+/// the growing controller order.
+pub const MUSYN_TOL: f64 = 5e-3;
+
+/// Iterations over which `musyn` measures the improvement of the best peak μ (see
+/// [`MUSYN_TOL`]).
+pub const MUSYN_STALL_WINDOW: usize = 3;
+
+/// Default maximum number of D-K iterations (MATLAB `musyn`'s `MaxIter`).
+pub const MUSYN_MAX_ITER: usize = 10;
+
+/// Points per decade of `musyn`'s automatic frequency grid (MATLAB uses about 10–20; μ
+/// peaks of lightly damped modes are caught by the grid's extra points at each pole).
+pub const MUSYN_POINTS_PER_DECADE: usize = 10;
+
+/// Default margin of `musyn`'s final controller reduction: the reduced controller is kept
+/// only if its peak μ is at most `(1 + MUSYN_REDUCE_MARGIN)` times the full controller's
+/// (2 %: the reduction may give back at most a small fraction of what D-K iteration won).
+pub const MUSYN_REDUCE_MARGIN: f64 = 2e-2;
+
+/// The LMI method takes `(R, S)` of smallest trace among those feasible with the fraction
+/// `LMI_MARGIN_FRACTION` of the largest achievable strictness `t*` (LMIs `⪯ −½t*·I`): the most
+/// strictly feasible pair is typically huge and gives an ill-conditioned closed-loop
+/// Lyapunov matrix, the smallest-trace pair at zero margin a singular one.
+pub const LMI_MARGIN_FRACTION: f64 = 0.5;

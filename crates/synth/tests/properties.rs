@@ -102,3 +102,23 @@ proptest! {
         prop_assert!(hinf_of_h2 >= hi.gamma_lower * (1.0 - 1e-9) - 1e-6, "{} < {}", hinf_of_h2, hi.gamma_lower);
     }
 }
+
+proptest! {
+    // Each case solves three small SDPs: fewer cases keep the test time to about a second.
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// The Riccati and LMI methods agree on γ_opt where both apply, and the LMI controller
+    /// meets its γ.
+    #[test]
+    fn riccati_and_lmi_agree(s in seed(), n in 1usize..=3) {
+        let p = random_plant(s, n, 2, 1, 2, 1);
+        let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
+        let ric = hinfsyn(&prob, &HinfOptions::default()).unwrap();
+        let opts = HinfOptions { method: synth::HinfMethod::Lmi, ..HinfOptions::default() };
+        let lmi = hinfsyn(&prob, &opts).unwrap();
+        prop_assert!((lmi.gamma - ric.gamma).abs() <= 1e-2 * ric.gamma + 1e-6, "LMI {} vs Riccati {}", lmi.gamma, ric.gamma);
+        prop_assert!(is_stable(&lmi.closed_loop).unwrap());
+        let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
+        prop_assert!(h <= lmi.gamma * (1.0 + 1e-6) + 1e-9, "‖F_l‖∞ = {} > γ = {}", h, lmi.gamma);
+    }
+}

@@ -240,7 +240,6 @@ struct RayHit {
     pole: Option<c64>,
     direction: Mat<c64>,
     w0: f64,
-    realization: Ss,
 }
 
 /// Smallest t ∈ (0, t_max] with F_u(M, t·Q(s)) unstable, by a scan and bisection.
@@ -304,6 +303,16 @@ fn worst_from(
         out.push((info.atom.name().to_string(), v));
     }
     Ok(out)
+}
+
+/// Worst values per atom of the structured Δ `q` (already at its size) at ω₀.
+pub(crate) fn worst_values_of(
+    data: &LftData,
+    q: MatRef<'_, c64>,
+    w0: f64,
+    time: Time,
+) -> Result<Vec<(String, WorstValue)>> {
+    worst_from(data, q, 1.0, w0, time)
 }
 
 /// Robust stability margin of an uncertain system (MATLAB `robstab`).
@@ -384,7 +393,7 @@ pub fn robstab(u: &Uss, opts: &RobustOptions) -> Result<RobStab> {
             if let Some((t, pole)) = line_search(m, &realization, reach)?
                 && best.as_ref().is_none_or(|b| t < b.scale)
             {
-                best = Some(RayHit { scale: t, pole, direction: q, w0, realization });
+                best = Some(RayHit { scale: t, pole, direction: q, w0 });
             }
         }
     }
@@ -425,7 +434,6 @@ pub fn robstab(u: &Uss, opts: &RobustOptions) -> Result<RobStab> {
                 }
             }
             margin_upper = margin_upper.min(hit.scale);
-            let _ = &hit.realization;
             (wc, worst_from(&data, hit.direction.as_ref(), hit.scale, hit.w0, time)?, hit.pole)
         }
         None if sweep.peak_lower > 0.0 => {
@@ -506,9 +514,8 @@ mod tests {
 
     #[test]
     fn unstructured_dynamics_small_gain() {
-        // G = 2/(s + 1) with additive-free multiplicative Δ in feedback: F_u(M, Δ) with
-        // M11 = −G/(1+G)… the loop (1 + G(1 + Δ)) is robust for |Δ| < 1/|T|∞, T = G/(1+G).
-        // |T|∞ = 2/3 at ω = 0, so the margin is 1.5 (bound 1).
+        // G = 2/(s + 1) with input multiplicative Δ in unit feedback: robustly stable for
+        // ‖Δ‖∞ < 1/‖T‖∞, T = G/(1 + G) = 2/(s + 3), ‖T‖∞ = 2/3 at ω = 0: margin 1.5.
         let d = ultidyn("D", 1, 1, 1.0).unwrap();
         let g = Uss::certain(
             Ss::new(faer::mat![[-1.0]], faer::mat![[1.0]], faer::mat![[2.0]], faer::mat![[0.0]])
@@ -521,6 +528,64 @@ mod tests {
         assert!((r.margin_upper - 1.5).abs() < 1e-4, "{r:?}");
         let s = usubs(&cl, &r.worst_values()).unwrap().to_ss().unwrap();
         assert!(min_abs_re(&s) < 1e-6);
+    }
+
+    #[test]
+    fn multiplicative_dynamics_at_a_resonance() {
+        // L = 4/(s + 1)³ with output multiplicative Δ (‖Δ‖∞ ≤ 1): margin 1/‖T‖∞,
+        // T = L/(1 + L), reached at a nonzero frequency.
+        let d = ultidyn("D", 1, 1, 1.0).unwrap();
+        let l = utf(&[4.0.into()], &[1.0.into(), 3.0.into(), 3.0.into(), 1.0.into()]).unwrap();
+        let ld = Uss::from(1.0).plus(&d).unwrap().times(&l).unwrap();
+        let cl = feedback(&ld, &Uss::from(1.0), FeedbackSign::Negative).unwrap();
+        let t = feedback(&l, &Uss::from(1.0), FeedbackSign::Negative).unwrap().to_ss().unwrap();
+        let tinf = (0..20000)
+            .map(|k| evalfr(&t, c64::new(0.0, k as f64 * 1e-4)).unwrap()[(0, 0)].norm())
+            .fold(0.0, f64::max);
+        let r = robstab(&cl, &RobustOptions::default()).unwrap();
+        assert!((r.margin_lower - 1.0 / tinf).abs() < 1e-3, "{} vs {}", r.margin_lower, 1.0 / tinf);
+        assert!((r.margin_upper - 1.0 / tinf).abs() < 1e-3, "{} vs {}", r.margin_upper, 1.0 / tinf);
+        assert!(r.critical_frequency > 0.1);
+        let WorstValue::Dynamics { realization, at_frequency } = &r.worst[0].1 else {
+            panic!("dynamics")
+        };
+        let v = evalfr(realization, c64::new(0.0, r.critical_frequency)).unwrap();
+        assert!((v[(0, 0)] - at_frequency[(0, 0)]).norm() < 1e-6);
+        let s = usubs(&cl, &r.worst_values()).unwrap().to_ss().unwrap();
+        assert!(min_abs_re(&s) < 1e-6);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+        /// k/(s + 1)³ in unit feedback is stable for −1 < k < 8: with k = k₀ ± h the margin is
+        /// min((8 − k₀)/h, (k₀ + 1)/h), and the worst k sits on the boundary.
+        #[test]
+        fn cubic_loop_margin_matches_the_gain_margins(k0 in -0.5f64..7.5, h in 0.2f64..3.0) {
+            let k = ureal("k", k0, Range::PlusMinus(h)).unwrap();
+            let g = utf(&[k], &[1.0.into(), 3.0.into(), 3.0.into(), 1.0.into()]).unwrap();
+            let cl = feedback(&g, &Uss::from(1.0), FeedbackSign::Negative).unwrap();
+            let r = robstab(&cl, &RobustOptions::default()).unwrap();
+            let exact = ((8.0 - k0) / h).min((k0 + 1.0) / h);
+            proptest::prop_assert!((r.margin_upper - exact).abs() < 1e-7 * exact.max(1.0), "{} vs {exact}", r.margin_upper);
+            proptest::prop_assert!(r.margin_lower <= r.margin_upper);
+            proptest::prop_assert!(r.margin_lower > 0.99 * exact, "{} vs {exact}", r.margin_lower);
+            let WorstValue::Real(kw) = r.worst[0].1 else { panic!("real") };
+            proptest::prop_assert!((kw - 8.0).abs() < 1e-6 || (kw + 1.0).abs() < 1e-6, "{kw}");
+        }
+    }
+
+    #[test]
+    fn complex_parameter_disc() {
+        // c/(s + 1) in unit feedback, c in the disc |c − 2| ≤ 1: the pole −1 − c reaches the
+        // axis first at c = −1 (ω = 0), 3 radii away.
+        let c = crate::ucomplex("c", 2.0, 1.0).unwrap();
+        let g = utf(&[c], &[1.0.into(), 1.0.into()]).unwrap();
+        let cl = feedback(&g, &Uss::from(1.0), FeedbackSign::Negative).unwrap();
+        let r = robstab(&cl, &RobustOptions::default()).unwrap();
+        assert!((r.margin_lower - 3.0).abs() < 1e-4, "{r:?}");
+        assert!((r.margin_upper - 3.0).abs() < 1e-4, "{r:?}");
+        let WorstValue::Complex(cw) = r.worst[0].1 else { panic!("complex") };
+        assert!((cw - c64::new(-1.0, 0.0)).norm() < 1e-4, "{cw:?}");
     }
 
     #[test]

@@ -47,9 +47,10 @@ pub const WCGAIN_REL_TOL: f64 = 1e-3;
 pub const WCGAIN_MAX_STEPS: usize = 40;
 
 /// Points per decade of the automatic frequency grid of the robust analyses (`0` in the
-/// options → this value). 20 points per decade resolve peaks with damping ratio ≳ 0.05
-/// before the golden-section refinement of `mu::mussv_system`.
-pub const POINTS_PER_DECADE: usize = 20;
+/// options → this value). 10 points per decade resolve peaks with damping ratio ≳ 0.1 before
+/// the golden-section refinement of `mu::mussv_system`; peaks of real μ need no grid point
+/// (`robstab` evaluates μ at the crossing frequency of its line search).
+pub const POINTS_PER_DECADE: usize = 10;
 
 /// Default first-order all-pass corner frequencies of random LTI samples of an `ultidyn`
 /// atom are drawn log-uniformly in `[1/USAMPLE_CORNER_SPREAD, USAMPLE_CORNER_SPREAD]` rad/s.

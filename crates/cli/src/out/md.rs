@@ -8,10 +8,20 @@ use dsl::report::{JobResult, Report, Status};
 /// Formats a number compactly (`—` for non-finite values).
 pub fn num(x: f64) -> String {
     if !x.is_finite() {
-        return if x.is_nan() { "—".into() } else if x > 0.0 { "∞".into() } else { "−∞".into() };
+        return if x.is_nan() {
+            "—".into()
+        } else if x > 0.0 {
+            "∞".into()
+        } else {
+            "−∞".into()
+        };
     }
     let a = x.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) { format!("{x:.4e}") } else { format!("{x:.6}").trim_end_matches('0').trim_end_matches('.').to_owned() }
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{x:.4e}")
+    } else {
+        format!("{x:.6}").trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
 }
 
 fn list(v: &[f64]) -> String {
@@ -46,10 +56,27 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
     for j in &report.jobs {
         let Some(r) = &j.result else { continue };
         match r {
-            JobResult::Hinf(h) => norms.push(format!("| `{}` | H∞ | {} | {} |", j.name, num(h.norm), num(h.peak_frequency))),
+            JobResult::Hinf(h) => norms.push(format!(
+                "| `{}` | H∞ | {} | {} |",
+                j.name,
+                num(h.norm),
+                num(h.peak_frequency)
+            )),
             JobResult::H2(h) => norms.push(format!("| `{}` | H2 | {} | |", j.name, num(h.norm))),
-            JobResult::Riccati(x) => riccati.push(format!("| `{}` | {} | {} | {} |", j.name, j.kind, num(x.residual), num(x.rcond))),
-            JobResult::Lyapunov(x) => riccati.push(format!("| `{}` | {} | {} | sep {} |", j.name, j.kind, num(x.residual), num(x.sep))),
+            JobResult::Riccati(x) => riccati.push(format!(
+                "| `{}` | {} | {} | {} |",
+                j.name,
+                j.kind,
+                num(x.residual),
+                num(x.rcond)
+            )),
+            JobResult::Lyapunov(x) => riccati.push(format!(
+                "| `{}` | {} | {} | sep {} |",
+                j.name,
+                j.kind,
+                num(x.residual),
+                num(x.sep)
+            )),
             JobResult::Time(t) => {
                 for (k, ch) in t.channels.iter().enumerate() {
                     let g = |v: &[f64]| v.get(k).map_or("—".to_owned(), |x| num(*x));
@@ -78,16 +105,55 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
                 num(m.upper),
                 m.peak_frequency.map_or("—".into(), num)
             )),
-            JobResult::Hsv(h) => red.push(format!("| `{}` | hsvd | {} | | |", j.name, list(&h.hsv))),
-            JobResult::Reduction(r) => red.push(format!("| `{}` | {} | {} | {} | {} |", j.name, j.kind, list(&r.hsv), r.order, num(r.error_bound))),
+            JobResult::Hsv(h) => {
+                red.push(format!("| `{}` | hsvd | {} | | |", j.name, list(&h.hsv)))
+            }
+            JobResult::Reduction(r) => red.push(format!(
+                "| `{}` | {} | {} | {} | {} |",
+                j.name,
+                j.kind,
+                list(&r.hsv),
+                r.order,
+                num(r.error_bound)
+            )),
         }
     }
-    section(&mut o, "Norms", "| job | norm | value | peak frequency (rad/s) |\n| --- | --- | --- | --- |", norms);
-    section(&mut o, "Matrix equations", "| job | kind | relative residual | rcond |\n| --- | --- | --- | --- |", riccati);
-    section(&mut o, "Time responses", "| job | channel | rise time (s) | overshoot (%) | settling time (s) | final value |\n| --- | --- | --- | --- | --- | --- |", steps);
-    section(&mut o, "Synthesis", "| job | kind | γ | closed-loop ‖·‖∞ | controller states |\n| --- | --- | --- | --- | --- |", synth);
-    section(&mut o, "Structured singular value", "| job | μ lower | μ upper | peak frequency (rad/s) |\n| --- | --- | --- | --- |", mu);
-    section(&mut o, "Model reduction", "| job | kind | Hankel singular values | order | error bound |\n| --- | --- | --- | --- | --- |", red);
+    section(
+        &mut o,
+        "Norms",
+        "| job | norm | value | peak frequency (rad/s) |\n| --- | --- | --- | --- |",
+        norms,
+    );
+    section(
+        &mut o,
+        "Matrix equations",
+        "| job | kind | relative residual | rcond |\n| --- | --- | --- | --- |",
+        riccati,
+    );
+    section(
+        &mut o,
+        "Time responses",
+        "| job | channel | rise time (s) | overshoot (%) | settling time (s) | final value |\n| --- | --- | --- | --- | --- | --- |",
+        steps,
+    );
+    section(
+        &mut o,
+        "Synthesis",
+        "| job | kind | γ | closed-loop ‖·‖∞ | controller states |\n| --- | --- | --- | --- | --- |",
+        synth,
+    );
+    section(
+        &mut o,
+        "Structured singular value",
+        "| job | μ lower | μ upper | peak frequency (rad/s) |\n| --- | --- | --- | --- |",
+        mu,
+    );
+    section(
+        &mut o,
+        "Model reduction",
+        "| job | kind | Hankel singular values | order | error bound |\n| --- | --- | --- | --- | --- |",
+        red,
+    );
     let failed: Vec<String> = report
         .jobs
         .iter()

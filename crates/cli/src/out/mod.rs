@@ -12,7 +12,8 @@ use svg::{Plot, Scale, Series};
 /// The report as pretty-printed JSON (the schema of `docs/report-schema.md`).
 pub fn json(report: &Report) -> String {
     // Serializing plain data (strings, numbers, vectors) cannot fail.
-    let mut s = serde_json::to_string_pretty(report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let mut s =
+        serde_json::to_string_pretty(report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
 }
@@ -56,11 +57,22 @@ pub fn plots(report: &Report) -> Vec<(String, String, String)> {
                     .channels
                     .iter()
                     .zip(&t.y)
-                    .map(|(c, y)| Series { label: c.clone(), x: t.t.clone(), y: y.clone(), dashed: false })
+                    .map(|(c, y)| Series {
+                        label: c.clone(),
+                        x: t.t.clone(),
+                        y: y.clone(),
+                        dashed: false,
+                    })
                     .collect(),
             }),
-            JobResult::Hinf(h) => sigma_plot(format!("{} — singular values (‖G‖∞ = {})", j.name, md::num(h.norm)), &h.sigma),
-            JobResult::Synthesis(s) => sigma_plot(format!("{} — closed-loop singular values (γ = {})", j.name, md::num(s.gamma)), &s.sigma),
+            JobResult::Hinf(h) => sigma_plot(
+                format!("{} — singular values (‖G‖∞ = {})", j.name, md::num(h.norm)),
+                &h.sigma,
+            ),
+            JobResult::Synthesis(s) => sigma_plot(
+                format!("{} — closed-loop singular values (γ = {})", j.name, md::num(s.gamma)),
+                &s.sigma,
+            ),
             JobResult::Mu(m) => match (&m.omega, &m.upper_curve, &m.lower_curve) {
                 (Some(w), Some(u), Some(l)) => Some(Plot {
                     title: format!("{} — μ bounds", j.name),
@@ -78,7 +90,11 @@ pub fn plots(report: &Report) -> Vec<(String, String, String)> {
             _ => None,
         };
         if let Some(p) = plot {
-            let file: String = j.name.chars().map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' }).collect();
+            let file: String = j
+                .name
+                .chars()
+                .map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' })
+                .collect();
             out.push((format!("{file}.svg"), p.title.clone(), svg::render(&p)));
         }
     }
@@ -101,7 +117,8 @@ pub fn write_all(dir: &Path, report: &Report) -> Result<Vec<PathBuf>, String> {
     };
     write("report.json", &json(report))?;
     let plots = plots(report);
-    let links: Vec<(String, String)> = plots.iter().map(|(f, t, _)| (t.clone(), f.clone())).collect();
+    let links: Vec<(String, String)> =
+        plots.iter().map(|(f, t, _)| (t.clone(), f.clone())).collect();
     write("report.md", &md::render(report, &links))?;
     for (f, _, s) in &plots {
         write(f, s)?;

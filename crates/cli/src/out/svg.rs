@@ -86,7 +86,8 @@ fn nice_step(span: f64, target: f64) -> f64 {
 
 /// Range and tick positions (in transformed units) of one axis.
 fn axis(values: impl Iterator<Item = f64>, scale: Scale) -> (f64, f64, Vec<f64>) {
-    let (mut lo, mut hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (mut lo, mut hi) =
+        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() || !hi.is_finite() {
         (lo, hi) = (0.0, 1.0);
     }
@@ -136,7 +137,8 @@ fn tick_label(t: f64, scale: Scale) -> String {
 
 /// Renders `plot` as a standalone SVG document.
 pub fn render(plot: &Plot) -> String {
-    let xs = plot.series.iter().flat_map(|s| s.x.iter().filter_map(|&v| transform(v, plot.x_scale)));
+    let xs =
+        plot.series.iter().flat_map(|s| s.x.iter().filter_map(|&v| transform(v, plot.x_scale)));
     let (x0, x1, xt) = axis(xs, plot.x_scale);
     let ys = plot.series.iter().flat_map(|s| {
         s.x.iter()
@@ -164,7 +166,11 @@ pub fn render(plot: &Plot) -> String {
     // Grid and ticks.
     for &t in &xt {
         let x = px(t);
-        let _ = writeln!(o, r##"<line x1="{x:.2}" y1="{TOP}" x2="{x:.2}" y2="{:.2}" stroke="#e0e0e0"/>"##, TOP + ph);
+        let _ = writeln!(
+            o,
+            r##"<line x1="{x:.2}" y1="{TOP}" x2="{x:.2}" y2="{:.2}" stroke="#e0e0e0"/>"##,
+            TOP + ph
+        );
         let _ = writeln!(
             o,
             r#"<text x="{x:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
@@ -174,7 +180,11 @@ pub fn render(plot: &Plot) -> String {
     }
     for &t in &yt {
         let y = py(t);
-        let _ = writeln!(o, r##"<line x1="{LEFT}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#e0e0e0"/>"##, LEFT + pw);
+        let _ = writeln!(
+            o,
+            r##"<line x1="{LEFT}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#e0e0e0"/>"##,
+            LEFT + pw
+        );
         let _ = writeln!(
             o,
             r#"<text x="{:.2}" y="{:.2}" text-anchor="end">{}</text>"#,
@@ -183,7 +193,10 @@ pub fn render(plot: &Plot) -> String {
             escape(&tick_label(t, plot.y_scale))
         );
     }
-    let _ = writeln!(o, r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#);
+    let _ = writeln!(
+        o,
+        r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+    );
     let _ = writeln!(
         o,
         r#"<text x="{:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
@@ -203,7 +216,7 @@ pub fn render(plot: &Plot) -> String {
         let color = COLORS[k % COLORS.len()];
         let dash = if s.dashed { r#" stroke-dasharray="6 4""# } else { "" };
         let mut run: Vec<String> = Vec::new();
-        let mut flush = |run: &mut Vec<String>, o: &mut String| {
+        let flush = |run: &mut Vec<String>, o: &mut String| {
             if run.len() > 1 {
                 let _ = writeln!(
                     o,
@@ -228,7 +241,13 @@ pub fn render(plot: &Plot) -> String {
             r#"<line x1="{lx:.2}" y1="{ly:.2}" x2="{:.2}" y2="{ly:.2}" stroke="{color}" stroke-width="2"{dash}/>"#,
             lx + 22.0
         );
-        let _ = writeln!(o, r#"<text x="{:.2}" y="{:.2}">{}</text>"#, lx + 28.0, ly + 4.0, escape(&s.label));
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.2}" y="{:.2}">{}</text>"#,
+            lx + 28.0,
+            ly + 4.0,
+            escape(&s.label)
+        );
     }
     o.push_str("</svg>\n");
     o
@@ -258,7 +277,12 @@ mod tests {
             y_label: "y".into(),
             x_scale: Scale::Log,
             y_scale: Scale::Linear,
-            series: vec![Series { label: "y1".into(), x: vec![0.0, 0.1, 1.0, 10.0], y: vec![1.0, 2.0, f64::NAN, 3.0], dashed: false }],
+            series: vec![Series {
+                label: "y1".into(),
+                x: vec![0.0, 0.1, 1.0, 10.0],
+                y: vec![1.0, 2.0, f64::NAN, 3.0],
+                dashed: false,
+            }],
         };
         let s = render(&p);
         assert!(s.starts_with("<svg") && s.ends_with("</svg>\n"));

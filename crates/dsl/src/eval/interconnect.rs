@@ -48,8 +48,10 @@ fn key(e: &Expr) -> String {
         ExprKind::Str(s) => format!("{s:?}"),
         ExprKind::Name(id) => id.name.clone(),
         ExprKind::Matrix(rows) => {
-            let r: Vec<String> =
-                rows.iter().map(|r| r.entries.iter().map(key).collect::<Vec<_>>().join(",")).collect();
+            let r: Vec<String> = rows
+                .iter()
+                .map(|r| r.entries.iter().map(key).collect::<Vec<_>>().join(","))
+                .collect();
             format!("[{}]", r.join(";"))
         }
         ExprKind::Unary { op, operand } => {
@@ -61,7 +63,9 @@ fn key(e: &Expr) -> String {
             let a: Vec<String> = c
                 .args
                 .iter()
-                .map(|a| format!("{}{}", a.name.as_ref().map_or("", |n| n.name.as_str()), key(&a.value)))
+                .map(|a| {
+                    format!("{}{}", a.name.as_ref().map_or("", |n| n.name.as_str()), key(&a.value))
+                })
                 .collect();
             format!("{}({})", c.callee.name, a.join(","))
         }
@@ -87,13 +91,17 @@ impl Builder<'_, '_> {
     /// Does `e` denote a signal (as opposed to a system or a gain)?
     fn is_signal(&self, e: &Expr) -> bool {
         match &e.kind {
-            ExprKind::Name(id) => self.signals.contains_key(&id.name) || self.widths.contains_key(&id.name),
+            ExprKind::Name(id) => {
+                self.signals.contains_key(&id.name) || self.widths.contains_key(&id.name)
+            }
             ExprKind::Unary { operand, .. } => self.is_signal(operand),
             ExprKind::Binary { op: BinOp::Mul | BinOp::Div, rhs, lhs, .. } => {
                 self.is_signal(rhs) || self.is_signal(lhs)
             }
             ExprKind::Binary { lhs, rhs, .. } => self.is_signal(lhs) || self.is_signal(rhs),
-            ExprKind::Matrix(rows) => rows.iter().flat_map(|r| &r.entries).any(|x| self.is_signal(x)),
+            ExprKind::Matrix(rows) => {
+                rows.iter().flat_map(|r| &r.entries).any(|x| self.is_signal(x))
+            }
             _ => false,
         }
     }
@@ -255,7 +263,8 @@ pub fn build(ctx: &Ctx<'_>, ic: &Interconnect) -> Result<Value, Failure> {
     }
     for item in &ic.items {
         match &item.kind {
-            SignalItemKind::Output { value: Some(v), .. } | SignalItemKind::Assign { value: v, .. } => {
+            SignalItemKind::Output { value: Some(v), .. }
+            | SignalItemKind::Assign { value: v, .. } => {
                 b.infer_widths(v)?;
             }
             _ => {}

@@ -75,9 +75,8 @@ pub fn parse_csv(text: &str) -> Result<Mat<f64>, String> {
             .filter(|s| !s.is_empty())
             .enumerate()
             .map(|(k, s)| {
-                s.parse::<f64>().map_err(|_| {
-                    format!("line {}, entry {}: `{s}` is not a number", no + 1, k + 1)
-                })
+                s.parse::<f64>()
+                    .map_err(|_| format!("line {}, entry {}: `{s}` is not a number", no + 1, k + 1))
             })
             .collect::<Result<_, _>>()?;
         if let Some(first) = rows.first()
@@ -258,7 +257,10 @@ pub fn read_mat(bytes: &[u8], var: &str) -> Result<Mat<f64>, String> {
             return Err(format!("`{var}` is complex; `load` reads real matrices"));
         }
         if dims.len() != 2 {
-            return Err(format!("`{var}` has {} dimensions; `load` reads 2-D matrices", dims.len()));
+            return Err(format!(
+                "`{var}` has {} dimensions; `load` reads 2-D matrices",
+                dims.len()
+            ));
         }
         let (rows, cols) = (dims[0].max(0) as usize, dims[1].max(0) as usize);
         let (ty, re) = m.element()?;

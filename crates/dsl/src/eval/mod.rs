@@ -134,7 +134,9 @@ impl CallArgs {
     ) -> Result<Option<T>, Failure> {
         match self.named(name) {
             None => Ok(None),
-            Some(a) => f(&a.value, &format!("`{name}`")).map(Some).map_err(|m| Failure::new(a.span, m)),
+            Some(a) => {
+                f(&a.value, &format!("`{name}`")).map(Some).map_err(|m| Failure::new(a.span, m))
+            }
         }
     }
 }
@@ -283,20 +285,29 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
         "load" => {
             let path = match &a.req("path")?.value {
                 Value::Str(s) => s.clone(),
-                v => return Err(Failure::new(a.span, format!("`path` must be a string, found {}", v.describe()))),
+                v => {
+                    return Err(Failure::new(
+                        a.span,
+                        format!("`path` must be a string, found {}", v.describe()),
+                    ));
+                }
             };
             let span = a.req("path")?.span;
             let bytes = ctx.loader.read(&path).map_err(|m| Failure::new(span, m))?;
             let m = if path.to_ascii_lowercase().ends_with(".mat") {
                 let var = match a.named("var").map(|v| &v.value) {
                     Some(Value::Str(s)) => s.clone(),
-                    _ => return Err(Failure::new(span, "loading a .mat file needs the variable name")),
+                    _ => {
+                        return Err(Failure::new(
+                            span,
+                            "loading a .mat file needs the variable name",
+                        ));
+                    }
                 };
                 load::read_mat(&bytes, &var)
             } else {
-                let text = String::from_utf8(bytes).map_err(|_| {
-                    Failure::new(span, format!("`{path}` is not UTF-8 text"))
-                })?;
+                let text = String::from_utf8(bytes)
+                    .map_err(|_| Failure::new(span, format!("`{path}` is not UTF-8 text")))?;
                 load::parse_csv(&text)
             }
             .map_err(|m| Failure::new(span, format!("{path}: {m}")))?;
@@ -312,7 +323,7 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
             let dc = a.with("dc", Value::as_f64)?;
             let wc = a.with("crossover", Value::as_f64)?;
             let hf = a.with("hf", Value::as_f64)?;
-            Err::<Ss,String>(format!("{dc}{wc}{hf}"))
+            synth::makeweight(dc, wc, hf, 1)
                 .map(Value::Ss)
                 .map_err(|e| Failure::new(a.span, format!("makeweight: {e}")))
         }
@@ -338,7 +349,9 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
             let half = match (a.opt("percent", pct)?, a.opt("plusminus", Value::as_f64)?) {
                 (Some(p), _) => nominal.abs() * p / 100.0,
                 (None, Some(pm)) => pm,
-                (None, None) => return Err(Failure::new(a.span, "`ureal` needs `percent:` or `plusminus:`")),
+                (None, None) => {
+                    return Err(Failure::new(a.span, "`ureal` needs `percent:` or `plusminus:`"));
+                }
             };
             let atom = Atom {
                 name: ctx.binding.to_owned(),
@@ -359,16 +372,24 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
             let radius = match (a.opt("radius", Value::as_f64)?, a.opt("percent", pct)?) {
                 (Some(r), _) => r,
                 (None, Some(p)) => z.norm() * p / 100.0,
-                (None, None) => return Err(Failure::new(a.span, "`ucomplex` needs `radius:` or `percent:`")),
+                (None, None) => {
+                    return Err(Failure::new(a.span, "`ucomplex` needs `radius:` or `percent:`"));
+                }
             };
-            let atom = Atom { name: ctx.binding.to_owned(), kind: AtomKind::Complex { nominal: z, radius } };
+            let atom = Atom {
+                name: ctx.binding.to_owned(),
+                kind: AtomKind::Complex { nominal: z, radius },
+            };
             Ok(Value::with_atoms(Value::Complex(nominal), vec![atom]))
         }
         "ultidyn" => {
             let rows = a.with("rows", Value::as_usize)?;
             let cols = a.with("cols", Value::as_usize)?;
             let bound = a.opt("bound", Value::as_f64)?.unwrap_or(1.0);
-            let atom = Atom { name: ctx.binding.to_owned(), kind: AtomKind::Dynamic { rows, cols, bound } };
+            let atom = Atom {
+                name: ctx.binding.to_owned(),
+                kind: AtomKind::Dynamic { rows, cols, bound },
+            };
             Ok(Value::with_atoms(Value::Ss(Ss::gain(Mat::zeros(rows, cols))), vec![atom]))
         }
         other => Err(Failure::new(a.span, format!("`{other}` cannot be evaluated"))),
@@ -413,7 +434,8 @@ mod tests {
 
     #[test]
     fn ureal_is_uncertain_with_nominal() {
-        let g = eval_src("param a = ureal(nominal: 2, percent: 10)\nplant G = tf(1, s + a)\n").unwrap();
+        let g =
+            eval_src("param a = ureal(nominal: 2, percent: 10)\nplant G = tf(1, s + a)\n").unwrap();
         assert_eq!(g["G"].atoms().len(), 1);
         assert_eq!(g["G"].atoms()[0].name, "a");
         let AtomKind::Real { lower, upper, .. } = g["a"].atoms()[0].kind else { panic!() };

@@ -16,11 +16,11 @@
 //! the nominal values and keeps the union of the atoms.
 
 use faer::{Mat, c64};
+use statespace::Ss;
 use statespace::convert::tf_to_ss;
 use statespace::interconnect::{self, FeedbackSign};
 use statespace::poly::Poly;
 use statespace::tf::Tf;
-use statespace::Ss;
 
 use crate::ast::BinOp;
 
@@ -186,7 +186,9 @@ impl Value {
     /// The value as a complex matrix.
     pub fn as_complex(&self, what: &str) -> VResult<Mat<c64>> {
         match self.nominal() {
-            Value::Real(m) => Ok(Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))),
+            Value::Real(m) => {
+                Ok(Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0)))
+            }
             Value::Complex(m) => Ok(m.clone()),
             v => Err(format!("{what} must be a matrix, found {}", v.describe())),
         }
@@ -206,9 +208,7 @@ impl Value {
     fn siso_tf(&self) -> Option<Tf> {
         match self {
             Value::Tf(t) if t.is_siso() => Some(t.clone()),
-            Value::Real(m) if m.nrows() == 1 && m.ncols() == 1 => {
-                Tf::gain(m.as_ref()).ok()
-            }
+            Value::Real(m) if m.nrows() == 1 && m.ncols() == 1 => Tf::gain(m.as_ref()).ok(),
             _ => None,
         }
     }
@@ -304,7 +304,9 @@ fn real_binary(op: BinOp, a: &Mat<f64>, b: &Mat<f64>) -> VResult<Value> {
             } else if ac == br {
                 Ok(Value::Real(a * b))
             } else {
-                Err(format!("cannot multiply {ar}×{ac} by {br}×{bc}: inner dimensions {ac} and {br} differ"))
+                Err(format!(
+                    "cannot multiply {ar}×{ac} by {br}×{bc}: inner dimensions {ac} and {br} differ"
+                ))
             }
         }
         BinOp::Div => {
@@ -334,7 +336,9 @@ fn real_binary(op: BinOp, a: &Mat<f64>, b: &Mat<f64>) -> VResult<Value> {
                 return Ok(Value::scalar(a[(0, 0)].powf(e)));
             }
             if ar != ac {
-                return Err(format!("cannot raise a {ar}×{ac} matrix to a power: it is not square"));
+                return Err(format!(
+                    "cannot raise a {ar}×{ac} matrix to a power: it is not square"
+                ));
             }
             let k = int_exponent(e, "a matrix")?;
             let mut base = a.clone();
@@ -386,7 +390,9 @@ fn complex_binary(op: BinOp, a: &Mat<c64>, b: &Mat<c64>) -> VResult<Value> {
             } else if ac == br {
                 Ok(Value::Complex(a * b))
             } else {
-                Err(format!("cannot multiply {ar}×{ac} by {br}×{bc}: inner dimensions {ac} and {br} differ"))
+                Err(format!(
+                    "cannot multiply {ar}×{ac} by {br}×{bc}: inner dimensions {ac} and {br} differ"
+                ))
             }
         }
         BinOp::Div => {
@@ -397,7 +403,9 @@ fn complex_binary(op: BinOp, a: &Mat<c64>, b: &Mat<c64>) -> VResult<Value> {
                 let bt = b.transpose().to_owned();
                 let xt = bt.partial_piv_lu().solve(a.transpose().to_owned());
                 let x = xt.transpose().to_owned();
-                if (0..x.nrows()).all(|i| (0..x.ncols()).all(|j| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())) {
+                if (0..x.nrows()).all(|i| {
+                    (0..x.ncols()).all(|j| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())
+                }) {
                     Ok(Value::Complex(x))
                 } else {
                     Err(format!("cannot divide by the {br}×{bc} matrix: it is singular"))
@@ -415,7 +423,9 @@ fn complex_binary(op: BinOp, a: &Mat<c64>, b: &Mat<c64>) -> VResult<Value> {
                 return Ok(Value::Complex(Mat::from_fn(1, 1, |_, _| a[(0, 0)].powf(e))));
             }
             if ar != ac {
-                return Err(format!("cannot raise a {ar}×{ac} matrix to a power: it is not square"));
+                return Err(format!(
+                    "cannot raise a {ar}×{ac} matrix to a power: it is not square"
+                ));
             }
             let k = int_exponent(e, "a matrix")?;
             let mut base = a.clone();
@@ -509,9 +519,11 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
     }
     match (l, r) {
         (Value::Real(a), Value::Real(b)) => real_binary(op, a, b),
-        (Value::Real(_) | Value::Complex(_), Value::Real(_) | Value::Complex(_)) => {
-            complex_binary(op, &l.as_complex("the left operand")?, &r.as_complex("the right operand")?)
-        }
+        (Value::Real(_) | Value::Complex(_), Value::Real(_) | Value::Complex(_)) => complex_binary(
+            op,
+            &l.as_complex("the left operand")?,
+            &r.as_complex("the right operand")?,
+        ),
         (Value::Complex(_), _) | (_, Value::Complex(_)) => {
             Err("complex matrices cannot be combined with systems".into())
         }
@@ -528,7 +540,9 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
 /// `-v`.
 pub fn negate(v: &Value) -> VResult<Value> {
     match v {
-        Value::Uncertain { nominal, atoms } => Ok(Value::with_atoms(negate(nominal)?, atoms.clone())),
+        Value::Uncertain { nominal, atoms } => {
+            Ok(Value::with_atoms(negate(nominal)?, atoms.clone()))
+        }
         Value::Real(m) => Ok(Value::Real(-m)),
         Value::Complex(m) => Ok(Value::Complex(-m)),
         Value::Tf(t) => Ok(Value::Tf(t.neg())),
@@ -611,7 +625,11 @@ where
     for (i, row) in rows.iter().enumerate() {
         let h = row.first().map_or(0, Mat::nrows);
         if let Some(m) = row.iter().find(|m| m.nrows() != h) {
-            return Err(format!("entries of row {} have different heights: {h} and {}", i + 1, m.nrows()));
+            return Err(format!(
+                "entries of row {} have different heights: {h} and {}",
+                i + 1,
+                m.nrows()
+            ));
         }
         let w: usize = row.iter().map(Mat::ncols).sum();
         match width {
@@ -651,7 +669,8 @@ pub fn feedback(sys: &Value, k: &Value, positive: bool) -> VResult<Value> {
         // g / (1 ∓ k g), exact for SISO transfer functions.
         let one = Tf::siso(Poly::one(), Poly::one()).map_err(|e| e.to_string())?;
         let kg = kk.times(&g).map_err(|e| e.to_string())?;
-        let den = if positive { one.minus(&kg) } else { one.plus(&kg) }.map_err(|e| e.to_string())?;
+        let den =
+            if positive { one.minus(&kg) } else { one.plus(&kg) }.map_err(|e| e.to_string())?;
         return Ok(Value::with_atoms(Value::Tf(tf_div(&g, &den)?), atoms));
     }
     let g = sys.as_ss("`sys`")?;
@@ -674,8 +693,15 @@ mod tests {
         let Value::Real(p) = binary(BinOp::Mul, &a, &a).unwrap() else { panic!() };
         assert_eq!((p[(0, 0)], p[(1, 1)]), (7.0, 22.0));
         let Value::Real(q) = binary(BinOp::Div, &a, &a).unwrap() else { panic!() };
-        testkit::approx::assert_mat_close(q.as_ref(), Mat::<f64>::identity(2, 2).as_ref(), 1e-14, 0.0);
-        let Value::Real(inv) = binary(BinOp::Pow, &a, &Value::scalar(-1.0)).unwrap() else { panic!() };
+        testkit::approx::assert_mat_close(
+            q.as_ref(),
+            Mat::<f64>::identity(2, 2).as_ref(),
+            1e-14,
+            0.0,
+        );
+        let Value::Real(inv) = binary(BinOp::Pow, &a, &Value::scalar(-1.0)).unwrap() else {
+            panic!()
+        };
         assert!((inv[(0, 0)] + 2.0).abs() < 1e-14);
         assert!(binary(BinOp::Add, &a, &m(&[&[1.0, 2.0, 3.0]])).is_err());
         let Value::Real(b) = binary(BinOp::Add, &a, &Value::scalar(1.0)).unwrap() else { panic!() };
@@ -687,7 +713,12 @@ mod tests {
     #[test]
     fn complex_promotion_and_adjoint() {
         let j = Value::Complex(Mat::from_fn(1, 1, |_, _| c64::new(0.0, 1.0)));
-        let v = binary(BinOp::Add, &Value::scalar(1.0), &binary(BinOp::Mul, &Value::scalar(2.0), &j).unwrap()).unwrap();
+        let v = binary(
+            BinOp::Add,
+            &Value::scalar(1.0),
+            &binary(BinOp::Mul, &Value::scalar(2.0), &j).unwrap(),
+        )
+        .unwrap();
         let Value::Complex(c) = transpose(&v).unwrap() else { panic!() };
         assert_eq!(c[(0, 0)], c64::new(1.0, -2.0));
     }
@@ -701,14 +732,24 @@ mod tests {
         // 2/(s² + 1) at s = 2j is 2/(1 − 4).
         let v = g.eval(c64::new(0.0, 2.0));
         assert!((v[(0, 0)] - c64::new(-2.0 / 3.0, 0.0)).norm() < 1e-14);
-        let Value::Tf(cl) = feedback(&Value::Tf(g), &Value::scalar(1.0), false).unwrap() else { panic!() };
+        let Value::Tf(cl) = feedback(&Value::Tf(g), &Value::scalar(1.0), false).unwrap() else {
+            panic!()
+        };
         // 2/(s² + 3) at s = 0.
         assert!((cl.dcgain()[(0, 0)] - 2.0 / 3.0).abs() < 1e-14);
     }
 
     #[test]
     fn systems_combine_in_state_space() {
-        let g = Value::Ss(Ss::new(Mat::from_fn(1, 1, |_, _| -1.0), Mat::identity(1, 1), Mat::identity(1, 1), Mat::zeros(1, 1)).unwrap());
+        let g = Value::Ss(
+            Ss::new(
+                Mat::from_fn(1, 1, |_, _| -1.0),
+                Mat::identity(1, 1),
+                Mat::identity(1, 1),
+                Mat::zeros(1, 1),
+            )
+            .unwrap(),
+        );
         let two = concat(&[vec![g.clone(), g.clone()]]).unwrap();
         let Value::Ss(t) = &two else { panic!() };
         assert_eq!((t.noutputs(), t.ninputs(), t.nstates()), (1, 2, 2));
@@ -720,7 +761,10 @@ mod tests {
 
     #[test]
     fn uncertainty_is_carried_through_arithmetic() {
-        let a = Atom { name: "a".into(), kind: AtomKind::Real { nominal: 2.0, lower: 1.0, upper: 3.0 } };
+        let a = Atom {
+            name: "a".into(),
+            kind: AtomKind::Real { nominal: 2.0, lower: 1.0, upper: 3.0 },
+        };
         let u = Value::with_atoms(Value::scalar(2.0), vec![a]);
         let v = binary(BinOp::Mul, &u, &Value::scalar(3.0)).unwrap();
         assert_eq!(v.atoms().len(), 1);

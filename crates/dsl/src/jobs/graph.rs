@@ -30,7 +30,11 @@ impl Graph {
             .iter()
             .enumerate()
             .map(|(i, b)| {
-                b.deps.iter().filter_map(|d| index.get(d.as_str()).copied()).filter(|&j| j != i).collect()
+                b.deps
+                    .iter()
+                    .filter_map(|d| index.get(d.as_str()).copied())
+                    .filter(|&j| j != i)
+                    .collect()
             })
             .collect();
         // Kahn's algorithm: repeatedly take the bindings whose dependencies are all placed.

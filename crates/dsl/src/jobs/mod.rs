@@ -15,11 +15,11 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::Analysis;
 use crate::ast::{ExprKind, Item};
 use crate::diagnostic::Diagnostic;
 use crate::eval::{Ctx, Failure, Loader, Value, eval_args, eval_expr, interconnect};
 use crate::report::{JobReport, Report, Status};
-use crate::Analysis;
 
 /// Everything a run produced.
 #[derive(Clone, Debug)]
@@ -78,7 +78,9 @@ pub fn run_program(
                 let start = Instant::now();
                 let outcome = match (failed_dep, items[i]) {
                     (Some(root), _) => Outcome::Skipped(root),
-                    (None, None) => Outcome::Failed(Failure::new(b.span, format!("`{name}` has no definition"))),
+                    (None, None) => {
+                        Outcome::Failed(Failure::new(b.span, format!("`{name}` has no definition")))
+                    }
                     (None, Some(item)) => {
                         let ctx = Ctx { globals: &globals, loader, binding: name };
                         match evaluate(&ctx, item) {
@@ -142,7 +144,13 @@ fn evaluate(
     }
 }
 
-fn job_report(name: &str, kind: &str, outcome: &Outcome, seconds: f64, span: crate::Span) -> JobReport {
+fn job_report(
+    name: &str,
+    kind: &str,
+    outcome: &Outcome,
+    seconds: f64,
+    span: crate::Span,
+) -> JobReport {
     let base = JobReport {
         name: name.to_owned(),
         kind: kind.to_owned(),
@@ -154,10 +162,15 @@ fn job_report(name: &str, kind: &str, outcome: &Outcome, seconds: f64, span: cra
         hints: Vec::new(),
     };
     match outcome {
-        Outcome::Value(_, result) => JobReport { status: Status::Ok, result: result.clone(), ..base },
-        Outcome::Failed(f) => {
-            JobReport { error: Some(f.message.clone()), span: f.span, hints: f.hints.clone(), ..base }
+        Outcome::Value(_, result) => {
+            JobReport { status: Status::Ok, result: result.clone(), ..base }
         }
+        Outcome::Failed(f) => JobReport {
+            error: Some(f.message.clone()),
+            span: f.span,
+            hints: f.hints.clone(),
+            ..base
+        },
         Outcome::Skipped(root) => {
             JobReport { error: Some(format!("skipped: depends on failed `{root}`")), ..base }
         }

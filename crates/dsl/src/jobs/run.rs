@@ -13,8 +13,9 @@ use statespace::Ss;
 
 use crate::eval::{CallArgs, Failure, Value};
 use crate::report::{
-    GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, ReductionResult,
-    RiccatiResult, SigmaCurve, SynthesisResult, SystemData, TimeResult, complex, matrix,
+    GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, MuResult,
+    ReductionResult, RiccatiResult, SigmaCurve, SynthesisResult, SystemData, TimeResult, complex,
+    matrix,
 };
 use crate::tol;
 
@@ -105,7 +106,13 @@ fn riccati_job(a: &CallArgs) -> Result<JobOutput, Failure> {
     let bm = a.with("b", Value::as_real)?;
     let qm = a.with("q", Value::as_real)?;
     let rm = a.with("r", Value::as_real)?;
-    let p = riccati::CareProblem { a: am.as_ref(), b: bm.as_ref(), q: qm.as_ref(), r: rm.as_ref(), s: None };
+    let p = riccati::CareProblem {
+        a: am.as_ref(),
+        b: bm.as_ref(),
+        q: qm.as_ref(),
+        r: rm.as_ref(),
+        s: None,
+    };
     let res = if a.builtin.name == "care" {
         let s = riccati::care(&p, &riccati::CareOptions::default()).map_err(|e| fail(a, e))?;
         RiccatiResult {
@@ -173,11 +180,48 @@ fn lyap(a: &CallArgs) -> Result<JobOutput, Failure> {
 }
 
 fn mussv(a: &CallArgs) -> Result<JobOutput, Failure> {
-    // The `mu` crate's `mussv`/`mussv_system` are being finished; until they are exported
-    // this job reports so instead of guessing bounds.
-    let _ = a.req("m")?;
-    let _ = a.req("blocks")?;
-    Err(not_available(a, "structured singular value bounds (`mu::mussv` is not exported yet)"))
+    let blocks_span = a.req("blocks")?.span;
+    let blocks = match &a.req("blocks")?.value {
+        Value::Blocks(b) => b.clone(),
+        v => {
+            return Err(Failure::new(
+                a.req("blocks")?.span,
+                format!("`blocks` must be a block structure, found {}", v.describe()),
+            ));
+        }
+    };
+    let s = dscale::BlockStructure::new(blocks)
+        .map_err(|e| Failure::new(blocks_span, e.to_string()))?;
+    let m = &a.req("m")?.value;
+    let result = match m.nominal() {
+        Value::Real(_) | Value::Complex(_) => {
+            let mc = a.with("m", Value::as_complex)?;
+            let b =
+                mu::mussv(mc.as_ref(), &s, &mu::MussvOptions::default()).map_err(|e| fail(a, e))?;
+            MuResult {
+                upper: b.upper,
+                lower: b.lower,
+                peak_frequency: None,
+                omega: None,
+                upper_curve: None,
+                lower_curve: None,
+            }
+        }
+        _ => {
+            let g = system(a, "m")?;
+            let r = mu::mussv_system(&g, &s, None, &mu::SweepOptions::default())
+                .map_err(|e| fail(a, e))?;
+            MuResult {
+                upper: r.peak_upper,
+                lower: r.peak_lower,
+                peak_frequency: Some(r.peak_frequency),
+                omega: Some(r.omega),
+                upper_curve: Some(r.upper),
+                lower_curve: Some(r.lower),
+            }
+        }
+    };
+    Ok(JobOutput { value: Value::scalar(result.upper), result: JobResult::Mu(result) })
 }
 
 fn hsvd(a: &CallArgs) -> Result<JobOutput, Failure> {
@@ -207,7 +251,37 @@ fn reduction(a: &CallArgs) -> Result<JobOutput, Failure> {
     })
 }
 
-fn synthesis(a: &CallArgs) -> Result<JobOutput, Failure> { let _ = (GammaTest{gamma:0.0,feasible:true}, SynthesisResult::clone, sigma_curve); Err(not_available(a, "tmp")) }
+fn synthesis(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let p = system(a, "plant")?;
+    let nmeas = a.with("nmeas", Value::as_usize)?;
+    let ncon = a.with("ncon", Value::as_usize)?;
+    let prob = synth::SynthProblem { plant: &p, nmeas, ncon };
+    let (gamma, controller, closed_loop, history) = if a.builtin.name == "hinfsyn" {
+        let s = synth::hinfsyn(&prob, &synth::HinfOptions::default()).map_err(|e| fail(a, e))?;
+        let history = s
+            .history
+            .iter()
+            .map(|h| GammaTest { gamma: h.gamma, feasible: h.feasible() })
+            .collect();
+        (s.gamma, s.controller, s.closed_loop, history)
+    } else {
+        let s = synth::h2syn(&prob, &synth::H2Options::default()).map_err(|e| fail(a, e))?;
+        (s.h2_norm, s.controller, s.closed_loop, Vec::new())
+    };
+    let cl = statespace::norm::hinfnorm(&closed_loop, tol::HINF_REL_TOL).map_err(|e| fail(a, e))?;
+    let sigma = sigma_curve(&closed_loop).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        result: JobResult::Synthesis(SynthesisResult {
+            gamma,
+            controller: SystemData::of(&controller),
+            closed_loop_norm: cl.norm,
+            history,
+            sigma,
+        }),
+        value: Value::Ss(controller),
+    })
+}
+
 /// Per-channel metrics of step responses (one response per input).
 fn step_result(
     a: &CallArgs,
@@ -265,10 +339,15 @@ fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
         (tf, n) => {
             let tf = match tf {
                 Some(tf) => tf,
-                None => *statespace::time::time_grid(&g).map_err(|e| fail(a, e))?.last().unwrap_or(&1.0),
+                None => {
+                    *statespace::time::time_grid(&g).map_err(|e| fail(a, e))?.last().unwrap_or(&1.0)
+                }
             };
             if !(tf > 0.0 && tf.is_finite()) {
-                return Err(Failure::new(a.span, format!("`t_final` must be positive, found {tf}")));
+                return Err(Failure::new(
+                    a.span,
+                    format!("`t_final` must be positive, found {tf}"),
+                ));
             }
             Some(statespace::time::linspace(0.0, tf, n.unwrap_or(tol::STEP_SAMPLES).max(2)))
         }
@@ -283,11 +362,21 @@ fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
     let u = a.with("u", Value::as_real)?;
     let t = a.with("t", Value::as_real)?;
     if t.nrows() != 1 && t.ncols() != 1 {
-        return Err(Failure::new(a.req("t")?.span, format!("`t` must be a vector, found {}×{}", t.nrows(), t.ncols())));
+        return Err(Failure::new(
+            a.req("t")?.span,
+            format!("`t` must be a vector, found {}×{}", t.nrows(), t.ncols()),
+        ));
     }
-    let t: Vec<f64> = (0..t.nrows()).flat_map(|i| (0..t.ncols()).map(move |j| (i, j))).map(|(i, j)| t[(i, j)]).collect();
+    let t: Vec<f64> = (0..t.nrows())
+        .flat_map(|i| (0..t.ncols()).map(move |j| (i, j)))
+        .map(|(i, j)| t[(i, j)])
+        .collect();
     // Accept u as samples×inputs or, for one input, as a row vector.
-    let u = if u.nrows() == 1 && u.ncols() == t.len() && g.ninputs() == 1 { u.transpose().to_owned() } else { u };
+    let u = if u.nrows() == 1 && u.ncols() == t.len() && g.ninputs() == 1 {
+        u.transpose().to_owned()
+    } else {
+        u
+    };
     let r = statespace::time::lsim(&g, u.as_ref(), &t, None).map_err(|e| fail(a, e))?;
     let mut res = TimeResult {
         t: r.t.clone(),

@@ -97,7 +97,12 @@ pub struct SystemData {
 impl SystemData {
     /// The matrices of `sys`.
     pub fn of(sys: &statespace::Ss) -> Self {
-        SystemData { a: matrix(sys.a()), b: matrix(sys.b()), c: matrix(sys.c()), d: matrix(sys.d()) }
+        SystemData {
+            a: matrix(sys.a()),
+            b: matrix(sys.b()),
+            c: matrix(sys.c()),
+            d: matrix(sys.d()),
+        }
     }
 }
 

@@ -1,0 +1,473 @@
+//! D-scale fitting: a stable, minimum-phase real-rational D(s) whose magnitude matches
+//! samples d(ω_k) > 0 of a scaling computed frequency by frequency,
+//!
+//! $$\min_{D \in \mathcal{RH}_\infty^{r},\ D^{-1} \in \mathcal{RH}_\infty}\ \max_k
+//!   \bigl|\ln |D(j\omega_k)| - \ln d(\omega_k)\bigr| ,$$
+//!
+//! as the D-step of μ-synthesis needs (Doyle 1985, "Structured uncertainty in control
+//! system design", 24th IEEE CDC; MATLAB `fitmagfrd`, SLICOT `SB10YD` do the same job by
+//! other fits).
+//!
+//! # Method
+//! 1. [`log_chebyshev`]: |D(jω)|² = N(ω²)/M(ω²) with N, M of degree r in x = ω², fitted in
+//!    the log-Chebyshev sense by a Dinkelbach sequence of LPs solved with clarabel, with positivity of N
+//!    and M off the grid enforced by range constraints and cutting planes.
+//! 2. [`spectral`]: spectral factorisation of N and M (left-half-plane roots) gives D and,
+//!    because D is minimum phase, a stable D⁻¹; both are realized as cascades of
+//!    first/second-order sections.
+//! 3. Order selection: orders 0, 1, … are fitted in turn (each bracket starts at the error
+//!    previous order's solution) and the smallest whose error is at most
+//!    [`FitOptions::accept_log_error`] is chosen; or one given order.
+//!
+//! The error reported is measured on the realization itself, `max_k |ln|D(jω_k)| − ln d_k|`.
+//!
+//! For a block structure ([`fit_scalings`]): a full block has a scalar D (one fit per block,
+//! applied as dᵢ(s)·I on its channels). A repeated scalar block has a Hermitian k×k D; it is
+//! fitted by its diagonal only, entry by entry, and the off-diagonal (coupling) terms are
+//! dropped — a simplification: the fitted D is then diagonal and may give a larger μ bound
+//! than the frequency-wise optimal one. Complex structures of full blocks (the usual
+//! robust-performance setting) are fitted exactly as described.
+
+mod log_chebyshev;
+mod spectral;
+
+use crate::error::DscaleError;
+use crate::scalings::Scalings;
+use crate::structure::{Block, BlockStructure};
+use crate::tol;
+use faer::c64;
+use statespace::Ss;
+use statespace::freq::freqresp;
+use statespace::interconnect::append;
+
+/// Which order a fit uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FitOrder {
+    /// The smallest order in `0..=max` whose error is acceptable (else the best one).
+    Auto {
+        /// Largest order tried (at most [`tol::FIT_MAX_ORDER`]).
+        max: usize,
+    },
+    /// Exactly this order (at most [`tol::FIT_MAX_ORDER`]); a lower order is returned only
+    /// if the higher one cannot be fitted better.
+    Fixed(usize),
+}
+
+impl Default for FitOrder {
+    fn default() -> FitOrder {
+        FitOrder::Auto { max: tol::FIT_MAX_ORDER }
+    }
+}
+
+/// Options of [`fit_magnitude`] and [`fit_scalings`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FitOptions {
+    /// Order selection (default: automatic, ≤ 5).
+    pub order: FitOrder,
+    /// Acceptable error `max_k |ln|D(jω_k)| − ln d_k|` for the automatic order
+    /// (`0.0` → [`tol::FIT_ACCEPT_LOG_ERROR`], 5 %).
+    pub accept_log_error: f64,
+}
+
+/// A fitted scalar scaling D(s).
+#[derive(Debug, Clone)]
+pub struct ScalarFit {
+    /// D(s): stable, minimum phase, biproper, `order` states.
+    pub system: Ss,
+    /// D(s)⁻¹: stable (D is minimum phase), `order` states.
+    pub inverse: Ss,
+    /// The order r of D.
+    pub order: usize,
+    /// `max_k |ln|D(jω_k)| − ln d_k|` (nepers; `e^err − 1` is the relative magnitude error).
+    pub max_log_error: f64,
+    /// Whether `max_log_error` is within the acceptance threshold.
+    pub accepted: bool,
+    /// The best error reached at each order tried (`errors_by_order[r]` for order r).
+    pub errors_by_order: Vec<f64>,
+    /// Zeros of D (left half plane, rad/s).
+    pub zeros: Vec<c64>,
+    /// Poles of D (left half plane, rad/s).
+    pub poles: Vec<c64>,
+    /// High-frequency gain D(∞) > 0.
+    pub gain: f64,
+    /// LP solves used (all orders).
+    pub lp_solves: usize,
+}
+
+impl ScalarFit {
+    /// `|D(jω)|` at one frequency.
+    pub fn magnitude(&self, omega: f64) -> f64 {
+        let s = c64::new(0.0, omega);
+        let mut v = c64::new(self.gain, 0.0);
+        for (z, p) in self.zeros.iter().zip(&self.poles) {
+            v = v * (s - z) / (s - p);
+        }
+        v.norm()
+    }
+}
+
+/// The fits of one block of a structure.
+#[derive(Debug, Clone)]
+pub struct BlockFit {
+    /// Position of the block in the structure.
+    pub block: usize,
+    /// One fit for a full block; one per diagonal entry for a repeated scalar block.
+    pub entries: Vec<ScalarFit>,
+}
+
+/// Fitted D scalings of a block structure, as systems to absorb into a plant.
+#[derive(Debug, Clone)]
+pub struct DFit {
+    /// `D_l(s)` ((Σ cᵢ)×(Σ cᵢ), diagonal): scales the rows of M, i.e. the outputs of the
+    /// plant that feed Δ (`dᵢ(s)·I_{cᵢ}` per full block).
+    pub system: Ss,
+    /// `D_l(s)⁻¹`.
+    pub inverse: Ss,
+    /// `D_r(s)` ((Σ rᵢ)×(Σ rᵢ)): scales the columns of M (the plant inputs fed by Δ).
+    pub right: Ss,
+    /// `D_r(s)⁻¹`, the factor absorbed on the plant's Δ inputs.
+    pub right_inverse: Ss,
+    /// Largest order of a scalar fit.
+    pub order: usize,
+    /// Largest error of all scalar fits (nepers).
+    pub max_log_error: f64,
+    /// Per block: the scalar fits.
+    pub per_block: Vec<BlockFit>,
+}
+
+impl DFit {
+    /// The order of each block's fit (the largest over its entries).
+    pub fn orders(&self) -> Vec<usize> {
+        self.per_block
+            .iter()
+            .map(|b| b.entries.iter().map(|e| e.order).max().unwrap_or(0))
+            .collect()
+    }
+}
+
+fn check_samples(omega: &[f64], d: &[f64]) -> Result<(), DscaleError> {
+    if omega.len() != d.len() {
+        return Err(DscaleError::FitInput {
+            detail: format!("{} frequencies but {} magnitudes", omega.len(), d.len()),
+        });
+    }
+    if omega.is_empty() {
+        return Err(DscaleError::FitInput { detail: "no samples".into() });
+    }
+    if let Some((k, w)) = omega.iter().enumerate().find(|(_, w)| !(w.is_finite() && **w > 0.0)) {
+        return Err(DscaleError::FitInput {
+            detail: format!("frequency {k} is {w}; frequencies must be finite and > 0"),
+        });
+    }
+    if let Some((k, v)) = d.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0)) {
+        return Err(DscaleError::FitInput {
+            detail: format!("magnitude {k} is {v}; magnitudes must be finite and > 0"),
+        });
+    }
+    Ok(())
+}
+
+/// Realizes the factor of (N, M) and measures its error on the samples.
+fn realize_fit(
+    num: &[f64],
+    den: &[f64],
+    omega_c: f64,
+    g: f64,
+    omega: &[f64],
+    d: &[f64],
+) -> Result<(Ss, Ss, spectral::Factor, f64), DscaleError> {
+    let f = spectral::factor(num, den, omega_c, g)?;
+    let sys = spectral::realize(&f.zeros, &f.poles, f.gain)?;
+    let inv = spectral::realize(&f.poles, &f.zeros, 1.0 / f.gain)?;
+    let r = freqresp(&sys, omega)?;
+    let err = r
+        .values
+        .iter()
+        .zip(d)
+        .map(|(v, dk)| (v[(0, 0)].norm().ln() - dk.ln()).abs())
+        .fold(0.0_f64, f64::max);
+    Ok((sys, inv, f, err))
+}
+
+/// Fits a stable, minimum-phase D(s) of order ≤ 5 to magnitude samples `d[k] = d(ω_k)`.
+///
+/// $$\min_D \max_k |\ln|D(j\omega_k)| - \ln d_k|$$
+///
+/// # Arguments
+/// * `omega` — frequencies (rad/s), finite and > 0, any order.
+/// * `d` — magnitudes at `omega`, finite and > 0.
+/// * `opts` — order selection and acceptance threshold.
+///
+/// # Tolerances
+/// Bisection width [`tol::FIT_T_ABS`] + [`tol::FIT_T_REL`]·t, margin floor
+/// [`tol::FIT_MARGIN_FLOOR`], axis-root test [`tol::FIT_AXIS_ROOT`], acceptance
+/// [`tol::FIT_ACCEPT_LOG_ERROR`].
+///
+/// # Errors
+/// [`DscaleError::FitInput`] for lengths that differ, no samples, non-positive or non-finite
+/// values, or an order above [`tol::FIT_MAX_ORDER`]; [`DscaleError::SdpSetup`] if clarabel
+/// rejects an LP (a bug); [`DscaleError::Statespace`] if a root finder fails.
+///
+/// # Method
+/// Log-Chebyshev LP bisection on |D|² = N(ω²)/M(ω²), spectral factorisation, cascade
+/// realization (module documentation). Orders whose LP finds nothing better than the
+/// previous order keep the previous fit.
+///
+/// # Numerical aspects
+/// The error is measured on the returned realization. Order 0 is solved in closed form (the
+/// geometric midpoint of the data range), so it is exactly optimal.
+///
+/// # Example
+/// ```
+/// use dscale::fit::{FitOptions, fit_magnitude};
+/// let w: Vec<f64> = (0..31).map(|k| 10f64.powf(-2.0 + 0.15 * k as f64)).collect();
+/// // |(s + 1)/(s + 10)|·10
+/// let d: Vec<f64> = w.iter().map(|w| 10.0 * ((w * w + 1.0) / (w * w + 100.0)).sqrt()).collect();
+/// let f = fit_magnitude(&w, &d, &FitOptions::default()).unwrap();
+/// assert_eq!(f.order, 1);
+/// assert!(f.max_log_error < 0.01);
+/// ```
+#[doc(alias = "fitmagfrd")]
+pub fn fit_magnitude(
+    omega: &[f64],
+    d: &[f64],
+    opts: &FitOptions,
+) -> Result<ScalarFit, DscaleError> {
+    check_samples(omega, d)?;
+    let (orders, fixed) = match opts.order {
+        FitOrder::Auto { max } => (max, false),
+        FitOrder::Fixed(k) => (k, true),
+    };
+    if orders > tol::FIT_MAX_ORDER {
+        return Err(DscaleError::FitInput {
+            detail: format!("order {orders} above the maximum {}", tol::FIT_MAX_ORDER),
+        });
+    }
+    let accept =
+        if opts.accept_log_error > 0.0 { opts.accept_log_error } else { tol::FIT_ACCEPT_LOG_ERROR };
+
+    let wmin = omega.iter().copied().fold(f64::INFINITY, f64::min);
+    let wmax = omega.iter().copied().fold(0.0_f64, f64::max);
+    let omega_c = (wmin * wmax).sqrt();
+    let logs: Vec<f64> = d.iter().map(|v| v.ln()).collect();
+    let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+    let g = mean.exp();
+    let x: Vec<f64> = omega.iter().map(|w| (w / omega_c).powi(2)).collect();
+    let y: Vec<f64> = logs.iter().map(|l| (2.0 * (l - mean)).exp()).collect();
+
+    // Order 0 in closed form: the geometric midpoint of the range.
+    let (lmin, lmax) =
+        logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| (a.min(l), b.max(l)));
+    let c0 = (0.5 * (lmin + lmax)).exp();
+    let one = |v: f64| faer::Mat::from_fn(1, 1, |_, _| v);
+    let mut best = ScalarFit {
+        system: Ss::gain(one(c0)),
+        inverse: Ss::gain(one(1.0 / c0)),
+        order: 0,
+        max_log_error: 0.5 * (lmax - lmin),
+        accepted: false,
+        errors_by_order: vec![0.5 * (lmax - lmin)],
+        zeros: Vec::new(),
+        poles: Vec::new(),
+        gain: c0,
+        lp_solves: 0,
+    };
+    let done = |b: &ScalarFit| !fixed && b.max_log_error <= accept;
+    if done(&best) || orders == 0 {
+        best.accepted = best.max_log_error <= accept;
+        return Ok(best);
+    }
+    let mut problem = log_chebyshev::Problem::new(&x, &y);
+    // Start: the order-0 optimum, N/M = (c0/g)² in the normalised data.
+    let mut start: (Vec<f64>, Vec<f64>) = (vec![(c0 / g).powi(2)], vec![1.0]);
+    let mut solves = 0;
+    for r in 1..=orders {
+        if fixed && r < orders {
+            best.errors_by_order.push(best.max_log_error);
+            continue;
+        }
+        let fit = problem.fit(r, (&start.0, &start.1))?;
+        let mut err_r = best.max_log_error;
+        if let Some(f) = fit {
+            solves += f.solves;
+            match realize_fit(&f.num, &f.den, omega_c, g, omega, d) {
+                Ok((sys, inv, fac, err)) if err < best.max_log_error => {
+                    err_r = err;
+                    best = ScalarFit {
+                        system: sys,
+                        inverse: inv,
+                        order: r,
+                        max_log_error: err,
+                        accepted: false,
+                        errors_by_order: std::mem::take(&mut best.errors_by_order),
+                        zeros: fac.zeros,
+                        poles: fac.poles,
+                        gain: fac.gain,
+                        lp_solves: 0,
+                    };
+                    start = (f.num, f.den);
+                }
+                // A worse realized fit or a spectral factor on the axis: keep the lower order.
+                Ok(_) | Err(DscaleError::FitAxisRoot { .. }) => {}
+                Err(e) => return Err(e),
+            }
+        }
+        best.errors_by_order.push(err_r);
+        if done(&best) {
+            break;
+        }
+    }
+    best.lp_solves = solves;
+    best.accepted = best.max_log_error <= accept;
+    Ok(best)
+}
+
+/// Fits every block of D scalings computed on a frequency grid (e.g. `mussv_system`'s
+/// `d` per frequency) and assembles `D_l(s)`, `D_r(s)` and their inverses.
+///
+/// # Arguments
+/// * `omega` — the frequencies (rad/s, > 0).
+/// * `d` — one [`Scalings`] per frequency, all for the same structure.
+/// * `opts` — as [`fit_magnitude`], applied to each scalar fit.
+///
+/// # Errors
+/// [`DscaleError::FitInput`] when `omega` and `d` differ in length, are empty, or the
+/// scalings are for different structures; the errors of [`fit_magnitude`].
+///
+/// # Method
+/// Full block i: the fit of `dᵢ(ω_k)` (its 1×1 block), repeated `cᵢ` times in `D_l` and
+/// `rᵢ` times in `D_r`. Repeated scalar block: one fit per diagonal entry of its Hermitian
+/// block (off-diagonal terms dropped; see the module documentation).
+pub fn fit_scalings(omega: &[f64], d: &[Scalings], opts: &FitOptions) -> Result<DFit, DscaleError> {
+    if omega.len() != d.len() || omega.is_empty() {
+        return Err(DscaleError::FitInput {
+            detail: format!("{} frequencies but {} scalings", omega.len(), d.len()),
+        });
+    }
+    let s: &BlockStructure = d[0].structure();
+    if let Some(k) = d.iter().position(|x| x.structure() != s) {
+        return Err(DscaleError::FitInput {
+            detail: format!("scalings {k} are for another block structure than scalings 0"),
+        });
+    }
+    let mut per_block = Vec::with_capacity(s.blocks().len());
+    let mut left: Vec<Ss> = Vec::new();
+    let mut left_inv: Vec<Ss> = Vec::new();
+    let mut right: Vec<Ss> = Vec::new();
+    let mut right_inv: Vec<Ss> = Vec::new();
+    for (i, b) in s.blocks().iter().enumerate() {
+        let k = b.rows().min(b.cols());
+        let n_entries = match b {
+            Block::Full { .. } => 1,
+            Block::RepeatedReal { .. } | Block::RepeatedComplex { .. } => k,
+        };
+        let mut entries = Vec::with_capacity(n_entries);
+        for j in 0..n_entries {
+            let mags: Vec<f64> = d.iter().map(|x| x.blocks()[i][(j, j)].norm()).collect();
+            entries.push(fit_magnitude(omega, &mags, opts)?);
+        }
+        match b {
+            Block::Full { rows, cols } => {
+                for _ in 0..*cols {
+                    left.push(entries[0].system.clone());
+                    left_inv.push(entries[0].inverse.clone());
+                }
+                for _ in 0..*rows {
+                    right.push(entries[0].system.clone());
+                    right_inv.push(entries[0].inverse.clone());
+                }
+            }
+            _ => {
+                for e in &entries {
+                    left.push(e.system.clone());
+                    left_inv.push(e.inverse.clone());
+                    right.push(e.system.clone());
+                    right_inv.push(e.inverse.clone());
+                }
+            }
+        }
+        per_block.push(BlockFit { block: i, entries });
+    }
+    let cat = |v: &[Ss]| -> Result<Ss, DscaleError> {
+        let refs: Vec<&Ss> = v.iter().collect();
+        Ok(append(&refs)?)
+    };
+    let order = per_block.iter().flat_map(|b| b.entries.iter().map(|e| e.order)).max().unwrap_or(0);
+    let max_log_error = per_block
+        .iter()
+        .flat_map(|b| b.entries.iter().map(|e| e.max_log_error))
+        .fold(0.0_f64, f64::max);
+    Ok(DFit {
+        system: cat(&left)?,
+        inverse: cat(&left_inv)?,
+        right: cat(&right)?,
+        right_inverse: cat(&right_inv)?,
+        order,
+        max_log_error,
+        per_block,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use statespace::analysis::{is_stable, zeros};
+
+    fn grid() -> Vec<f64> {
+        statespace::freq::logspace(-2.0, 2.0, 41)
+    }
+
+    #[test]
+    fn constant_data_is_order_zero_and_exact() {
+        let w = grid();
+        let f = fit_magnitude(&w, &vec![3.0; w.len()], &FitOptions::default()).unwrap();
+        assert_eq!(f.order, 0);
+        assert!(f.max_log_error < 1e-15);
+        assert!(f.accepted);
+    }
+
+    #[test]
+    fn bad_input_is_an_error_with_the_sizes() {
+        let w = grid();
+        let e = fit_magnitude(&w, &[1.0], &FitOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("41 frequencies but 1 magnitudes"), "{e}");
+        let mut d = vec![1.0; w.len()];
+        d[3] = -1.0;
+        assert!(matches!(
+            fit_magnitude(&w, &d, &FitOptions::default()),
+            Err(DscaleError::FitInput { .. })
+        ));
+        let o = FitOptions { order: FitOrder::Fixed(9), ..FitOptions::default() };
+        assert!(matches!(
+            fit_magnitude(&w, &vec![1.0; w.len()], &o),
+            Err(DscaleError::FitInput { .. })
+        ));
+        assert!(matches!(
+            fit_magnitude(&[], &[], &FitOptions::default()),
+            Err(DscaleError::FitInput { .. })
+        ));
+    }
+
+    #[test]
+    fn second_order_fit_is_stable_and_minimum_phase() {
+        // D = 2 (s² + 0.8 s + 1)/((s + 0.1)(s + 5)).
+        let w = grid();
+        let d: Vec<f64> = w
+            .iter()
+            .map(|&w| {
+                let s = c64::new(0.0, w);
+                (2.0 * (s * s + 0.8 * s + 1.0) / ((s + 0.1) * (s + 5.0))).norm()
+            })
+            .collect();
+        let f = fit_magnitude(
+            &w,
+            &d,
+            &FitOptions { order: FitOrder::Fixed(2), ..FitOptions::default() },
+        )
+        .unwrap();
+        assert_eq!(f.order, 2);
+        assert!(f.max_log_error < 5e-3, "{}", f.max_log_error);
+        assert!(is_stable(&f.system).unwrap() && is_stable(&f.inverse).unwrap());
+        assert!(zeros(&f.system).unwrap().iter().all(|z| z.re < 0.0));
+    }
+}

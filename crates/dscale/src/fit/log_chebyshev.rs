@@ -1,0 +1,326 @@
+//! Log-Chebyshev fit of a magnitude-squared function by a ratio of polynomials in x = ω²:
+//!
+//! $$t^\star = \min_{N, M \in \mathbb R_r[x]}\ \max_k \Bigl|\ln \frac{N(x_k)}{M(x_k)} - \ln y_k\Bigr|,
+//!   \qquad x_k = \omega_k^2,\ y_k = d(\omega_k)^2 .$$
+//!
+//! # Method
+//! The problem is quasi-convex: for a fixed level t the set of feasible coefficients is the
+//! polyhedron `e^{−t} y_k M(x_k) ≤ N(x_k) ≤ e^{t} y_k M(x_k)` (Boyd & Vandenberghe 2004,
+//! "Convex Optimization", §6.5.4 and Example 6.5 "rational function fitting", solved there
+//! by bisection on t). With λ = e^t it is the generalized linear-fractional program
+//! `min max_j max(N_j/(u_j M_j), ℓ_j M_j/N_j)`, which we solve by the Dinkelbach-type method
+//! of Crouzeix, Ferland & Schaible (1986, "A note on an algorithm for generalized
+//! fractional programs", JOTA 50(1)): at the current solution (N⁰, M⁰) with value λ, the LP
+//! $$\min s \ \text{s.t.}\ \frac{N_j/u_j - \lambda M_j}{M^0_j} \le s,\
+//!   \frac{\ell_j M_j - \lambda N_j}{N^0_j} \le s,\ M_j \ge 0,\
+//!   \textstyle\sum_k M_k/M^0_k = K$$
+//! (clarabel, Goulart & Chen 2024) has s* < 0 exactly when λ can be lowered; its solution
+//! gives the next λ. The weights 1/M⁰, 1/N⁰ make the LP rows relative errors, which is what
+//! gives the method its superlinear convergence — a uniform slack would, as in plain
+//! bisection, only find *some* point at level t. Polynomials are evaluated in the basis
+//! `xⁱ/Σ_l x^l`, whose entries lie in [0, 1] at every x ≥ 0 (and tend to the leading
+//! coefficient at x = ∞).
+//!
+//! Besides the samples (`ℓ_k = u_k = y_k`), the constraint points include x = 0, x = ∞
+//! (the leading coefficients) and a grid extending [`tol::FIT_RANGE_DECADES`] beyond the
+//! data, with `[ℓ, u] = [min y/σ, σ·max y]` (σ = [`tol::FIT_RANGE_SLACK`]): |D|² stays
+//! within a factor σ of the range of the data off the grid,
+//! N and M are positive there and D is biproper. Positivity *between* the points is then
+//! checked exactly on the roots of N and M; a positive real root (a zero or pole of D on the
+//! jω axis) is added to the point set and the LP solved again (a cutting-plane / exchange
+//! method for the semi-infinite constraint, Hettich & Kortanek 1993, SIAM Review 35(3)).
+//!
+//! Frequencies are scaled by the geometric centre ω_c of the grid and magnitudes by their
+//! geometric mean before the LP, so that the coefficients stay O(1) for moderate orders.
+
+use crate::error::DscaleError;
+use crate::lmi::builder::{SdpBuilder, SdpOutcome};
+use crate::tol;
+use faer::c64;
+use statespace::Poly;
+
+/// A constraint point of the LP: where, and the band `[lo, hi]` of admissible |D|² there.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    /// Scaled x = (ω/ω_c)²; `f64::INFINITY` for the leading coefficients.
+    x: f64,
+    lo: f64,
+    hi: f64,
+}
+
+/// The normalised data of one fit: scaled sample points and the extra range points.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    /// Sample points (band = the sample itself) followed by range points.
+    points: Vec<Point>,
+    /// Number of sample points (the first ones of `points`).
+    samples: usize,
+    /// Band of the range points, `[min y / FIT_RANGE_SLACK, max y · FIT_RANGE_SLACK]`.
+    y_range: (f64, f64),
+}
+
+/// A certified solution: ascending coefficients of N and M in the scaled x, and its error.
+#[derive(Debug, Clone)]
+pub(crate) struct RatioFit {
+    /// Coefficients of N, lowest power first (scaled x).
+    pub(crate) num: Vec<f64>,
+    /// Coefficients of M, lowest power first (scaled x).
+    pub(crate) den: Vec<f64>,
+    /// `max_k |ln(N_k/M_k) − ln y_k|` over the samples (nepers of |D|²).
+    pub(crate) level: f64,
+    /// LP solves used.
+    pub(crate) solves: usize,
+}
+
+/// `[x⁰, x¹, …, x^r] / Σᵢ xⁱ` at a point (the unit vector `e_r` at x = ∞).
+fn basis(x: f64, r: usize) -> Vec<f64> {
+    if x.is_infinite() {
+        let mut v = vec![0.0; r + 1];
+        v[r] = 1.0;
+        return v;
+    }
+    let mut v = Vec::with_capacity(r + 1);
+    let mut p = 1.0;
+    for _ in 0..=r {
+        v.push(p);
+        p *= x;
+    }
+    let s: f64 = v.iter().sum();
+    v.iter().map(|c| c / s).collect()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl Problem {
+    /// The scaled problem from `x_k = (ω_k/ω_c)²` and normalised `y_k = (d_k/g)²`.
+    pub(crate) fn new(x: &[f64], y: &[f64]) -> Problem {
+        let lo = y.iter().copied().fold(f64::INFINITY, f64::min) / tol::FIT_RANGE_SLACK;
+        let hi = y.iter().copied().fold(0.0_f64, f64::max) * tol::FIT_RANGE_SLACK;
+        let mut points: Vec<Point> =
+            x.iter().zip(y).map(|(&x, &y)| Point { x, lo: y, hi: y }).collect();
+        let samples = points.len();
+        let xmin = x.iter().copied().fold(f64::INFINITY, f64::min);
+        let xmax = x.iter().copied().fold(0.0_f64, f64::max);
+        // Range grid in ω (= √x): from FIT_RANGE_DECADES below to as many above the data.
+        let (wlo, whi) = (xmin.sqrt().log10() - tol::FIT_RANGE_DECADES, {
+            xmax.sqrt().log10() + tol::FIT_RANGE_DECADES
+        });
+        let n = ((whi - wlo) * tol::FIT_RANGE_POINTS_PER_DECADE as f64).ceil() as usize + 1;
+        for i in 0..n {
+            let w = 10f64.powf(wlo + (whi - wlo) * i as f64 / (n - 1).max(1) as f64);
+            points.push(Point { x: w * w, lo, hi });
+        }
+        points.push(Point { x: 0.0, lo, hi });
+        points.push(Point { x: f64::INFINITY, lo, hi });
+        Problem { points, samples, y_range: (lo, hi) }
+    }
+
+    /// The error of (N, M) on the samples and the excess over the band on the range points,
+    /// `None` if N or M is not positive at some point.
+    fn level_of(&self, num: &[f64], den: &[f64]) -> Option<f64> {
+        let r = num.len() - 1;
+        let mut level = 0.0_f64;
+        for p in &self.points {
+            let phi = basis(p.x, r);
+            let (n, m) = (dot(&phi, num), dot(&phi, den));
+            if !(n > 0.0 && m > 0.0 && n.is_finite() && m.is_finite()) {
+                return None;
+            }
+            let ratio = n / m;
+            let e = (ratio / p.hi).ln().max((p.lo / ratio).ln()).max(0.0);
+            level = level.max(e);
+        }
+        Some(level)
+    }
+
+    /// Positive real roots of N or M (scaled x): points where |D|² would touch 0 or ∞.
+    fn axis_roots(num: &[f64], den: &[f64]) -> Result<Vec<f64>, DscaleError> {
+        let mut out = Vec::new();
+        for c in [num, den] {
+            let p = Poly::from_ascending(c.to_vec());
+            if p.degree() == 0 {
+                continue;
+            }
+            for z in p.roots()? {
+                if z.re > 0.0 && z.im.abs() <= tol::FIT_AXIS_ROOT * z.norm() {
+                    out.push(z.re);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// `(N_j, M_j)` of ascending coefficients at every point, floored for use as weights.
+    fn weights(&self, num: &[f64], den: &[f64]) -> Vec<(f64, f64)> {
+        let r = num.len() - 1;
+        self.points
+            .iter()
+            .map(|p| {
+                let phi = basis(p.x, r);
+                let (n, m) = (dot(&phi, num), dot(&phi, den));
+                // A cut point sits on a root of the previous N or M: weigh it as if the
+                // ratio were inside its band there.
+                let m = m.max(n / p.hi).max(f64::MIN_POSITIVE);
+                let n = n.max(p.lo * m);
+                (n, m)
+            })
+            .collect()
+    }
+
+    /// One Dinkelbach LP of the generalized fractional program at ratio bound λ = e^level,
+    /// with the previous solution's values as weights (Crouzeix, Ferland & Schaible 1986):
+    /// $$\min s\ \text{s.t.}\ \frac{N_j/u_j - \lambda M_j}{M^0_j} \le s,\
+    ///   \frac{\ell_j M_j - \lambda N_j}{N^0_j} \le s,\ M_j \ge 0,\
+    ///   \textstyle\sum_{k} M_k/M^0_k = K.$$
+    /// `Some((num, den, s))`, or `None` if clarabel failed.
+    fn dinkelbach_lp(
+        &self,
+        lambda: f64,
+        w: &[(f64, f64)],
+        r: usize,
+    ) -> Result<Option<(Vec<f64>, Vec<f64>, f64)>, DscaleError> {
+        let nv = 2 * r + 3;
+        let si = 2 * r + 2;
+        let mut lp = SdpBuilder::new(nv);
+        let mut norm_row = vec![0.0; r + 1];
+        let mut row: Vec<(usize, f64)> = Vec::with_capacity(nv);
+        for (j, (p, &(n0, m0))) in self.points.iter().zip(w).enumerate() {
+            let phi = basis(p.x, r);
+            if j < self.samples {
+                for (acc, v) in norm_row.iter_mut().zip(&phi) {
+                    *acc += v / m0;
+                }
+            }
+            // s − (N/u − λM)/M⁰ ≥ 0
+            row.clear();
+            for i in 0..=r {
+                row.push((i, -phi[i] / (p.hi * m0)));
+                row.push((r + 1 + i, lambda * phi[i] / m0));
+            }
+            row.push((si, 1.0));
+            lp.add_nonnegative(&row, 0.0);
+            // s − (ℓM − λN)/N⁰ ≥ 0
+            row.clear();
+            for i in 0..=r {
+                row.push((i, lambda * phi[i] / n0));
+                row.push((r + 1 + i, -p.lo * phi[i] / n0));
+            }
+            row.push((si, 1.0));
+            lp.add_nonnegative(&row, 0.0);
+            // M ≥ 0
+            row.clear();
+            for i in 0..=r {
+                row.push((r + 1 + i, phi[i] / m0));
+            }
+            lp.add_nonnegative(&row, 0.0);
+        }
+        let norm: Vec<(usize, f64)> =
+            norm_row.iter().enumerate().map(|(i, &v)| (r + 1 + i, v)).collect();
+        lp.add_equality(&norm, self.samples as f64);
+        let mut q = vec![0.0; nv];
+        q[si] = 1.0;
+        let sol = lp.solve(&q)?;
+        match sol.outcome {
+            SdpOutcome::Solved | SdpOutcome::AlmostSolved => {
+                let num = sol.z[..=r].to_vec();
+                let den = sol.z[r + 1..2 * r + 2].to_vec();
+                Ok(Some((num, den, sol.z[si])))
+            }
+            SdpOutcome::Failed(_) => Ok(None),
+        }
+    }
+
+    /// The log-Chebyshev fit of order r by Dinkelbach iteration from `start` (ascending
+    /// coefficients of N, M of degree ≤ r, positive at every point; raised to degree r by
+    /// the common factor (1 + x)ᵏ, which leaves N/M unchanged). `None` when no LP gave a
+    /// better level than the start.
+    pub(crate) fn fit(
+        &mut self,
+        r: usize,
+        start: (&[f64], &[f64]),
+    ) -> Result<Option<RatioFit>, DscaleError> {
+        let lift = |c: &[f64]| -> Vec<f64> {
+            let mut v = c.to_vec();
+            while v.len() < r + 1 {
+                let mut next = vec![0.0; v.len() + 1];
+                for (i, x) in v.iter().enumerate() {
+                    next[i] += x;
+                    next[i + 1] += x;
+                }
+                v = next;
+            }
+            v
+        };
+        let (mut num0, mut den0) = (lift(start.0), lift(start.1));
+        let Some(mut level) = self.level_of(&num0, &den0) else { return Ok(None) };
+        let level_start = level;
+        let mut solves = 0;
+        let mut cuts_left = tol::FIT_CUT_ROUNDS;
+        while solves < tol::FIT_MAX_SOLVES {
+            let w = self.weights(&num0, &den0);
+            solves += 1;
+            let Some((num, den, s)) = self.dinkelbach_lp(level.exp(), &w, r)? else { break };
+            if s >= -tol::FIT_MARGIN_FLOOR {
+                break; // λ is optimal to the solver's accuracy
+            }
+            let cuts = Self::axis_roots(&num, &den)?;
+            if !cuts.is_empty() && cuts_left > 0 {
+                cuts_left -= 1;
+                for x in cuts {
+                    self.points.push(Point { x, lo: self.y_range.0, hi: self.y_range.1 });
+                }
+                continue;
+            }
+            let Some(new_level) = self.level_of(&num, &den) else { break };
+            if !cuts.is_empty() || new_level >= level {
+                break;
+            }
+            let gain = level - new_level;
+            num0 = num;
+            den0 = den;
+            level = new_level;
+            if gain <= tol::FIT_T_ABS + tol::FIT_T_REL * level {
+                break;
+            }
+        }
+        if level < level_start {
+            Ok(Some(RatioFit { num: num0, den: den0, level, solves }))
+        } else {
+            Ok(None)
+        }
+    }
+}
+
+/// Roots of the ascending-coefficient polynomial `c` (in the scaled x).
+pub(crate) fn roots_ascending(c: &[f64]) -> Result<Vec<c64>, DscaleError> {
+    let p = Poly::from_ascending(c.to_vec());
+    if p.degree() == 0 {
+        return Ok(Vec::new());
+    }
+    Ok(p.roots()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn basis_rows_sum_to_one_and_infinity_is_the_leading_coefficient() {
+        let b = basis(3.0, 2);
+        assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        assert_eq!(basis(f64::INFINITY, 2), vec![0.0, 0.0, 1.0]);
+        assert_eq!(basis(0.0, 2), vec![1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn first_order_ratio_is_recovered_to_the_bisection_width() {
+        // y = (1 + x)/(0.1 + x) on x ∈ [1e-2, 1e2]; order 1 is exact.
+        let x: Vec<f64> = (0..21).map(|k| 10f64.powf(-2.0 + 0.2 * k as f64)).collect();
+        let y: Vec<f64> = x.iter().map(|x| (1.0 + x) / (0.1 + x)).collect();
+        let mut p = Problem::new(&x, &y);
+        let f = p.fit(1, (&[1.0], &[1.0])).unwrap().unwrap();
+        assert!(f.level < 2e-3, "level {}", f.level);
+    }
+}

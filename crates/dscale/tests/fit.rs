@@ -1,0 +1,175 @@
+//! D-scale fitting: exact recovery of known stable, minimum-phase D(s) of order 1–3 from
+//! samples of |D(jω)|, stability and minimum phase of every fit, reported errors, automatic
+//! order selection, and fits of scalings of a block structure.
+
+use dscale::{Block, BlockStructure, FitOptions, FitOrder, Scalings, fit_magnitude, fit_scalings};
+use faer::{Mat, c64};
+use proptest::prelude::*;
+use rand::Rng;
+use statespace::analysis::{is_stable, poles, zeros};
+use statespace::freq::{freqresp, logspace};
+use testkit::strategies::rng;
+
+/// `|k ∏(jω − zᵢ)/∏(jω − pᵢ)|`.
+fn zpk_mag(z: &[c64], p: &[c64], k: f64, w: f64) -> f64 {
+    let s = c64::new(0.0, w);
+    let mut v = c64::new(k, 0.0);
+    for zi in z {
+        v *= s - zi;
+    }
+    for pi in p {
+        v /= s - pi;
+    }
+    v.norm()
+}
+
+/// A random conjugate-closed set of `n` left-half-plane roots with moduli in [0.03, 30].
+fn random_roots(g: &mut impl Rng, n: usize) -> Vec<c64> {
+    let mut out = Vec::new();
+    while out.len() < n {
+        let r = 10f64.powf(g.random_range(-1.5..1.5));
+        if n - out.len() >= 2 && g.random_bool(0.4) {
+            // Damping ζ ∈ [0.3, 0.9].
+            let zeta: f64 = g.random_range(0.3..0.9);
+            let re = -zeta * r;
+            let im = r * (1.0 - zeta * zeta).sqrt();
+            out.push(c64::new(re, im));
+            out.push(c64::new(re, -im));
+        } else {
+            out.push(c64::new(-r, 0.0));
+        }
+    }
+    out
+}
+
+fn check_fit_is_stable_min_phase(f: &dscale::ScalarFit) {
+    assert!(is_stable(&f.system).unwrap(), "D not stable: {:?}", poles(&f.system));
+    assert!(is_stable(&f.inverse).unwrap(), "D⁻¹ not stable: {:?}", poles(&f.inverse));
+    if f.order > 0 {
+        assert!(zeros(&f.system).unwrap().iter().all(|z| z.re < 0.0), "not minimum phase");
+    }
+    assert_eq!(f.system.nstates(), f.order);
+    assert_eq!(f.inverse.nstates(), f.order);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// A D of order r ∈ 1..=3 sampled on 4 decades is recovered at order r to a small error,
+    /// and the fit and its inverse are stable (D minimum phase); D·D⁻¹ = 1 on the grid.
+    #[test]
+    fn known_minimum_phase_d_is_recovered(seed in any::<u64>(), r in 1usize..=3) {
+        let mut g = rng(seed);
+        let z = random_roots(&mut g, r);
+        let p = random_roots(&mut g, r);
+        let k = 10f64.powf(g.random_range(-1.0..1.0));
+        let w = logspace(-2.0, 2.0, 41);
+        let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, k, w)).collect();
+        let f = fit_magnitude(&w, &d, &FitOptions { order: FitOrder::Fixed(r), ..FitOptions::default() }).unwrap();
+        prop_assert!(f.order <= r);
+        prop_assert!(f.max_log_error < 2e-2, "order {r}: error {} ({:?})", f.max_log_error, f.errors_by_order);
+        check_fit_is_stable_min_phase(&f);
+        // The reported error is the error of the realization.
+        let resp = freqresp(&f.system, &w).unwrap();
+        let inv = freqresp(&f.inverse, &w).unwrap();
+        let mut worst = 0.0_f64;
+        for k in 0..w.len() {
+            let v = resp.values[k][(0, 0)];
+            worst = worst.max((v.norm().ln() - d[k].ln()).abs());
+            prop_assert!((v * inv.values[k][(0, 0)] - c64::new(1.0, 0.0)).norm() < 1e-9);
+        }
+        prop_assert!((worst - f.max_log_error).abs() < 1e-12);
+    }
+
+    /// Automatic order: the error is within the threshold (or the best possible at order
+    /// 5), orders below the chosen one were not acceptable, and errors never grow with the
+    /// order.
+    #[test]
+    fn automatic_order_is_the_smallest_acceptable(seed in any::<u64>()) {
+        let mut g = rng(seed);
+        let r = g.random_range(0..=3);
+        let z = random_roots(&mut g, r);
+        let p = random_roots(&mut g, r);
+        let w = logspace(-2.0, 2.0, 41);
+        let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, 1.0, w)).collect();
+        let f = fit_magnitude(&w, &d, &FitOptions::default()).unwrap();
+        check_fit_is_stable_min_phase(&f);
+        prop_assert!(f.accepted);
+        prop_assert!(f.max_log_error <= 0.05);
+        prop_assert!(f.order <= r.max(1));
+        for (i, e) in f.errors_by_order.iter().enumerate() {
+            if i < f.order { prop_assert!(*e > 0.05, "order {i} had error {e} but {} was chosen", f.order); }
+            if i > 0 { prop_assert!(*e <= f.errors_by_order[i - 1] + 1e-12); }
+        }
+    }
+}
+
+#[test]
+fn exact_recovery_of_a_third_order_scaling() {
+    // D = 3 (s + 0.05)(s² + 1.2 s + 4)/((s + 0.5)(s + 20)(s + 2)).
+    let z = [c64::new(-0.05, 0.0), c64::new(-0.6, 1.908_9), c64::new(-0.6, -1.908_9)];
+    let p = [c64::new(-0.5, 0.0), c64::new(-20.0, 0.0), c64::new(-2.0, 0.0)];
+    let w = logspace(-3.0, 3.0, 61);
+    let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, 3.0, w)).collect();
+    let f =
+        fit_magnitude(&w, &d, &FitOptions { order: FitOrder::Fixed(3), ..FitOptions::default() })
+            .unwrap();
+    assert_eq!(f.order, 3);
+    assert!(f.max_log_error < 5e-3, "{} {:?}", f.max_log_error, f.errors_by_order);
+    check_fit_is_stable_min_phase(&f);
+    // Lower orders cannot fit it (a decade-wide bump and a notch).
+    let auto =
+        fit_magnitude(&w, &d, &FitOptions { accept_log_error: 1e-2, ..FitOptions::default() })
+            .unwrap();
+    assert!(auto.order >= 3, "{:?}", auto.errors_by_order);
+    assert!(auto.max_log_error <= 1e-2);
+}
+
+#[test]
+fn scalings_of_a_structure_are_fitted_per_block_and_assembled() {
+    // Two full 1×1 blocks and a 2×2 full block (normalised to 1), as in robust performance.
+    let s = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+    let w = logspace(-2.0, 2.0, 31);
+    let dz = [c64::new(-1.0, 0.0)];
+    let dp = [c64::new(-10.0, 0.0)];
+    let d: Vec<Scalings> = w
+        .iter()
+        .map(|&w| {
+            let d1 = zpk_mag(&dz, &dp, 5.0, w);
+            let one = |v: f64| Mat::from_fn(1, 1, |_, _| c64::new(v, 0.0));
+            Scalings::from_blocks(&s, vec![one(d1), one(2.0), one(1.0)]).unwrap()
+        })
+        .collect();
+    let fit = fit_scalings(&w, &d, &FitOptions::default()).unwrap();
+    assert_eq!(fit.orders(), vec![1, 0, 0]);
+    assert_eq!(fit.system.noutputs(), 4);
+    assert_eq!(fit.right_inverse.ninputs(), 4);
+    assert_eq!(fit.system.nstates(), 1);
+    assert!(fit.max_log_error < 1e-2);
+    let l = freqresp(&fit.system, &[1.0]).unwrap().values[0].clone();
+    let ri = freqresp(&fit.right_inverse, &[1.0]).unwrap().values[0].clone();
+    assert!((l[(1, 1)].norm() - 2.0).abs() < 1e-9 && (ri[(1, 1)].norm() - 0.5).abs() < 1e-9);
+    assert!((l[(0, 0)].norm() - zpk_mag(&dz, &dp, 5.0, 1.0)).abs() < 1e-2);
+    assert!((l[(3, 3)].norm() - 1.0).abs() < 1e-12);
+    // Different structures are rejected.
+    let other = BlockStructure::new(vec![Block::Full { rows: 4, cols: 4 }]).unwrap();
+    let mut mixed = d.clone();
+    mixed[3] = Scalings::identity(&other);
+    assert!(fit_scalings(&w, &mixed, &FitOptions::default()).is_err());
+    assert!(fit_scalings(&w[..3], &d, &FitOptions::default()).is_err());
+}
+
+#[test]
+#[ignore]
+fn scratch_debug() {
+    let mut g = rng(5871019431575696405);
+    let r = 2;
+    let z = random_roots(&mut g, r);
+    let p = random_roots(&mut g, r);
+    let k = 10f64.powf(g.random_range(-1.0..1.0));
+    let w = logspace(-2.0, 2.0, 41);
+    let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, k, w)).collect();
+    eprintln!("z {z:?} p {p:?} k {k}");
+    let f = fit_magnitude(&w, &d, &FitOptions { order: FitOrder::Fixed(r), ..FitOptions::default() }).unwrap();
+    eprintln!("{:?} {:?} {:?} solves {}", f.errors_by_order, f.zeros, f.poles, f.lp_solves);
+}

@@ -1,0 +1,521 @@
+//! `musyn`: μ-synthesis by D-K iteration,
+//!
+//! $$\min_{K}\ \sup_\omega\ \mu_\Delta\bigl(F_l(P, K)(j\omega)\bigr)
+//!   \;\le\; \min_{K,\,D}\ \bigl\|D\,F_l(P, K)\,D^{-1}\bigr\|_\infty ,$$
+//!
+//! alternating between K with D fixed (an H∞ problem on the scaled plant) and D with K fixed
+//! (the μ upper bound frequency by frequency, then a rational fit).
+//!
+//! # Method
+//! Doyle's D-K iteration (J. C. Doyle, "Structured uncertainty in control system design",
+//! 24th IEEE CDC, 1985; the form of Balas, Doyle, Glover, Packard & Smith, μ-Analysis and
+//! Synthesis Toolbox, and Skogestad & Postlethwaite, "Multivariable Feedback Control", 2nd
+//! ed. 2005, §8.12):
+//! 1. **K-step**: [`hinfsyn`] on `diag(D_l, I) P diag(D_r⁻¹, I)` (D = I at the start), where
+//!    `D_l(s)`, `D_r(s)⁻¹` are the fitted, stable and minimum-phase scalings on the Δ and
+//!    performance channels and the identity on measurements and controls.
+//! 2. **μ-step**: the closed loop `F_l(P, K)` with the *unscaled* plant, μ upper bound on
+//!    the frequency grid ([`mu::mussv_system`], the sweep warm-starts each frequency from the
+//!    previous one), with the optimal D(ω) per frequency.
+//! 3. **D-step**: each block's d(ω) fitted by a stable, minimum-phase transfer function
+//!    ([`dscale::fit_scalings`]: log-Chebyshev LP fit and spectral factorisation), the
+//!    last (performance) block normalised to 1; the fits are absorbed into the plant for
+//!    the next K-step.
+//!
+//! The controller with the lowest peak μ is kept (D-K is not monotone). The iteration stops
+//! at `max_iter`, when the peak μ is below `target_mu`, or when the best peak has improved
+//! by less than `tol` (relative) over the last [`tol::MUSYN_STALL_WINDOW`] iterations.
+//! An optional final Hankel-norm reduction of the controller (Glover 1984, via `reduce`) is
+//! kept only if it loses at most `reduce_margin` (relative) of robust performance.
+//!
+//! Real blocks are treated as complex (complex-μ D-K iteration, conservative for real
+//! parameters); the mixed-μ (D, G)-K iteration (Young 1996) is not available.
+
+use std::time::Instant;
+
+use dscale::{BlockStructure, DFit, FitOptions, FitOrder, fit_scalings};
+use faer::Mat;
+use mu::{Refinement, SweepOptions, mussv_system};
+use reduce::HankelOptions;
+use reduce::controller::{ControllerMethod, reduce_controller};
+use statespace::Ss;
+use statespace::freq::frequency_grid;
+use statespace::interconnect::{append, lft_lower, series};
+
+use crate::error::{Result, SynthError};
+use crate::hinf::{HinfOptions, HinfProblem, hinfsyn};
+use crate::tol;
+
+/// A μ-synthesis problem.
+#[derive(Debug, Clone, Copy)]
+pub struct MusynProblem<'a> {
+    /// The open-loop interconnection P, continuous time: inputs `[u_Δ; w; u]`, outputs
+    /// `[y_Δ; z; y]`. The first Σ rᵢ inputs and Σ cᵢ outputs are the channels of the
+    /// structure's blocks (uncertainty, then performance), as MATLAB's `musyn`.
+    pub plant: &'a Ss,
+    /// The blocks closing P's first channels: uncertainty blocks *and* the full performance
+    /// block (e.g. `[1 1; 1 1; 2 2]`).
+    pub structure: &'a BlockStructure,
+    /// Number of measurements (last outputs of P).
+    pub nmeas: usize,
+    /// Number of controls (last inputs of P).
+    pub ncon: usize,
+}
+
+/// The frequency grid of the μ-steps.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum OmegaGrid {
+    /// From the plant's poles and zeros ([`statespace::freq::frequency_grid`],
+    /// [`tol::MUSYN_POINTS_PER_DECADE`] points per decade).
+    #[default]
+    Auto,
+    /// These frequencies (rad/s, > 0).
+    Given(Vec<f64>),
+}
+
+/// One D-K iteration, as reported to the progress callback and kept in the history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterationRecord {
+    /// Iteration number, from 1.
+    pub iteration: usize,
+    /// γ of the K-step: `‖D_l F_l(P, K) D_r⁻¹‖∞ < γ` for the scaled plant.
+    pub gamma: f64,
+    /// Peak of the μ upper bound of `F_l(P, K)` over the grid.
+    pub mu_peak: f64,
+    /// Frequency of the peak (rad/s).
+    pub mu_peak_frequency: f64,
+    /// Orders of the D-scale fits used in this K-step, one per block (all 0 in iteration 1).
+    pub fit_orders: Vec<usize>,
+    /// Largest log-magnitude error of those fits (nepers; 0 in iteration 1).
+    pub fit_max_log_error: f64,
+    /// States of the controller.
+    pub controller_order: usize,
+    /// Wall-clock seconds of the iteration (all steps).
+    pub seconds: f64,
+    /// The μ upper bound on the grid (`MusynSolution::omega`).
+    pub mu_curve: Vec<f64>,
+}
+
+impl std::fmt::Display for IterationRecord {
+    /// One line as MATLAB's `musyn` prints: iteration, K-step γ, peak μ, D-fit orders,
+    /// controller order, time.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "iter {:2}  gamma {:.4}  peak mu {:.4} (at {:.3e} rad/s)  D-fit orders {:?}  K order {}  {:.2} s",
+            self.iteration,
+            self.gamma,
+            self.mu_peak,
+            self.mu_peak_frequency,
+            self.fit_orders,
+            self.controller_order,
+            self.seconds
+        )
+    }
+}
+
+/// Options of [`musyn`] (MATLAB `musynOptions` defaults).
+#[derive(Clone)]
+pub struct MusynOptions<'a> {
+    /// Maximum D-K iterations (`0` → [`tol::MUSYN_MAX_ITER`] = 10).
+    pub max_iter: usize,
+    /// Order of each D-scale fit: automatic ≤ 5 (default) or fixed.
+    pub fit_order: FitOrder,
+    /// Acceptable fit error for the automatic order (`0.0` → dscale's default, 5 %).
+    pub fit_accept_log_error: f64,
+    /// Frequency grid of the μ-steps.
+    pub omega: OmegaGrid,
+    /// Stop when the best peak μ improves by less than this fraction over
+    /// [`tol::MUSYN_STALL_WINDOW`] iterations (`0.0` → [`tol::MUSYN_TOL`]).
+    pub tol: f64,
+    /// Stop as soon as the peak μ is below this value.
+    pub target_mu: Option<f64>,
+    /// Mixed-μ (D, G)-K iteration with G scalings on real blocks: not available, `true` is
+    /// an error ([`SynthError::NotAvailable`]).
+    pub mixed_mu: bool,
+    /// Seed of the random restarts of the μ lower bound.
+    pub seed: u64,
+    /// Reduce the final controller to this order (Hankel-norm approximation).
+    pub reduce_to: Option<usize>,
+    /// Largest relative loss of peak μ accepted from the reduction (`0.0` →
+    /// [`tol::MUSYN_REDUCE_MARGIN`]).
+    pub reduce_margin: f64,
+    /// Options of each K-step.
+    pub hinf: HinfOptions,
+    /// Called once per iteration with its record (the library never prints).
+    pub progress: Option<&'a dyn Fn(&IterationRecord)>,
+}
+
+impl std::fmt::Debug for MusynOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MusynOptions")
+            .field("max_iter", &self.max_iter)
+            .field("fit_order", &self.fit_order)
+            .field("fit_accept_log_error", &self.fit_accept_log_error)
+            .field("omega", &self.omega)
+            .field("tol", &self.tol)
+            .field("target_mu", &self.target_mu)
+            .field("mixed_mu", &self.mixed_mu)
+            .field("seed", &self.seed)
+            .field("reduce_to", &self.reduce_to)
+            .field("reduce_margin", &self.reduce_margin)
+            .field("hinf", &self.hinf)
+            .field("progress", &self.progress.map(|_| "callback"))
+            .finish()
+    }
+}
+
+impl Default for MusynOptions<'_> {
+    fn default() -> Self {
+        MusynOptions {
+            max_iter: tol::MUSYN_MAX_ITER,
+            fit_order: FitOrder::default(),
+            fit_accept_log_error: 0.0,
+            omega: OmegaGrid::Auto,
+            tol: tol::MUSYN_TOL,
+            target_mu: None,
+            mixed_mu: false,
+            seed: 0,
+            reduce_to: None,
+            reduce_margin: tol::MUSYN_REDUCE_MARGIN,
+            hinf: HinfOptions::default(),
+            progress: None,
+        }
+    }
+}
+
+/// Why the iteration stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MusynStop {
+    /// The peak μ fell below `target_mu`.
+    TargetReached,
+    /// The best peak μ improved by less than `tol` over the stall window.
+    NoImprovement,
+    /// `max_iter` iterations were run.
+    MaxIterations,
+    /// A K-step failed after the first iteration (the scaled plant broke an assumption of
+    /// `hinfsyn`); the best controller so far is returned.
+    KStepFailed,
+}
+
+/// Wall-clock time spent in each step, summed over the iterations (seconds).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MusynTiming {
+    /// Building the scaled plants and the H∞ syntheses.
+    pub k_step: f64,
+    /// Closed loops and μ sweeps.
+    pub mu_sweep: f64,
+    /// D-scale fits.
+    pub fitting: f64,
+    /// Final controller reduction and its μ check.
+    pub reduction: f64,
+    /// Everything.
+    pub total: f64,
+}
+
+/// The final controller reduction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReductionReport {
+    /// Order requested.
+    pub order: usize,
+    /// Peak μ with the reduced controller (`∞` if the loop is unstable).
+    pub mu_peak: f64,
+    /// Whether the reduced loop is stable.
+    pub stable: bool,
+    /// Whether the reduced controller was kept (stable and within `reduce_margin`).
+    pub accepted: bool,
+}
+
+/// The result of [`musyn`].
+#[derive(Debug, Clone)]
+pub struct MusynSolution {
+    /// The controller with the lowest peak μ (reduced if the reduction was accepted).
+    pub controller: Ss,
+    /// Its peak μ upper bound over the grid.
+    pub mu_peak: f64,
+    /// Frequency of that peak.
+    pub mu_peak_frequency: f64,
+    /// Iteration that produced the best controller (from 1).
+    pub best_iteration: usize,
+    /// Every iteration.
+    pub history: Vec<IterationRecord>,
+    /// The frequency grid of the μ-steps.
+    pub omega: Vec<f64>,
+    /// The D scalings fitted from the best controller's μ sweep (those the next K-step
+    /// would use).
+    pub d_scalings: Option<DFit>,
+    /// `F_l(P, K)` with the returned controller (inputs `[u_Δ; w]`, outputs `[y_Δ; z]`).
+    pub closed_loop: Ss,
+    /// `true` when the iteration stopped on the target or on no improvement (not on
+    /// `max_iter` or a failed K-step).
+    pub converged: bool,
+    /// Why it stopped.
+    pub stop: MusynStop,
+    /// `1/mu_peak`: robust performance holds for all Δ with ‖Δ‖∞ < this (with the
+    /// performance block normalised to 1; > 1 means robust performance is achieved).
+    pub robust_performance_margin: f64,
+    /// The final reduction, if requested.
+    pub reduction: Option<ReductionReport>,
+    /// Time per step.
+    pub timing: MusynTiming,
+}
+
+fn check(p: &MusynProblem<'_>) -> Result<()> {
+    let (ny, nu) = (p.plant.noutputs(), p.plant.ninputs());
+    let (dr, dc) = (p.structure.delta_rows(), p.structure.delta_cols());
+    if p.nmeas == 0 || p.ncon == 0 || dr + p.ncon != nu || dc + p.nmeas != ny {
+        return Err(SynthError::StructureMismatch {
+            delta_rows: dr,
+            delta_cols: dc,
+            inputs: nu,
+            outputs: ny,
+            ncon: p.ncon,
+            nmeas: p.nmeas,
+        });
+    }
+    Ok(())
+}
+
+fn identity(n: usize) -> Ss {
+    Ss::gain(Mat::identity(n, n))
+}
+
+/// `diag(D_l, I) P diag(D_r⁻¹, I)`.
+fn scaled_plant(p: &MusynProblem<'_>, d: &DFit) -> Result<Ss> {
+    let input = append(&[&d.right_inverse, &identity(p.ncon)])?;
+    let output = append(&[&d.system, &identity(p.nmeas)])?;
+    Ok(series(&series(&input, p.plant)?, &output)?)
+}
+
+/// μ-synthesis by D-K iteration (MATLAB `musyn`, `dksyn`).
+///
+/// $$\min_K \sup_\omega \bar\mu_\Delta(F_l(P, K)(j\omega))$$
+///
+/// # Arguments
+/// * `p` — plant P (inputs `[u_Δ; w; u]`, outputs `[y_Δ; z; y]`), the block structure of
+///   `[u_Δ; w] = Δ [y_Δ; z]` including the performance block, `nmeas`, `ncon`.
+/// * `opts` — iteration limits, fit order, grid, stopping rules, reduction, progress.
+///
+/// # Tolerances
+/// [`tol::MUSYN_TOL`] (relative improvement), [`tol::MUSYN_REDUCE_MARGIN`], the K-step's
+/// [`HinfOptions`], dscale's fit acceptance (`FIT_ACCEPT_LOG_ERROR`).
+///
+/// # Errors
+/// * [`SynthError::StructureMismatch`] when P's channels do not fit the structure plus
+///   `nmeas`/`ncon`; [`SynthError::InvalidArgument`] for a bad grid or tolerance;
+///   [`SynthError::NotAvailable`] for `mixed_mu: true`.
+/// * Every error of [`hinfsyn`] in the first K-step (later failures end the iteration with
+///   [`MusynStop::KStepFailed`]); [`SynthError::Mu`], [`SynthError::Dscale`],
+///   [`SynthError::Reduce`] from the μ sweep, the fits and the reduction.
+///
+/// # Method
+/// Doyle's D-K iteration; see the module documentation.
+///
+/// # Numerical aspects
+/// `mu_peak` is the μ upper bound on the grid points only (no refinement between them, as
+/// the published D-K trajectories are on a grid). Each K-step's γ bounds the scaled H∞ norm,
+/// so `mu_peak ≤ gamma · (1 + fit error effect)`; a large `fit_max_log_error` shows up as
+/// `gamma` well above `mu_peak`.
+pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolution> {
+    let start = Instant::now();
+    check(p)?;
+    if opts.mixed_mu {
+        return Err(SynthError::NotAvailable {
+            what: "mixed-μ (D, G)-K iteration",
+            detail: "use mixed_mu: false (real blocks are then treated as complex)",
+        });
+    }
+    let tol_rel = if opts.tol == 0.0 { tol::MUSYN_TOL } else { opts.tol };
+    if !(tol_rel.is_finite() && tol_rel > 0.0) {
+        return Err(SynthError::InvalidArgument {
+            what: "tol",
+            detail: format!("must be finite and > 0, got {tol_rel}"),
+        });
+    }
+    let margin =
+        if opts.reduce_margin == 0.0 { tol::MUSYN_REDUCE_MARGIN } else { opts.reduce_margin };
+    let max_iter = if opts.max_iter == 0 { tol::MUSYN_MAX_ITER } else { opts.max_iter };
+    let omega = match &opts.omega {
+        OmegaGrid::Auto => frequency_grid(p.plant, tol::MUSYN_POINTS_PER_DECADE)?
+            .into_iter()
+            .filter(|w| *w > 0.0)
+            .collect(),
+        OmegaGrid::Given(w) => {
+            if let Some((k, v)) = w.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0))
+            {
+                return Err(SynthError::InvalidArgument {
+                    what: "omega",
+                    detail: format!("frequency {k} is {v}; frequencies must be finite and > 0"),
+                });
+            }
+            let mut w = w.clone();
+            w.sort_by(f64::total_cmp);
+            w.dedup();
+            w
+        }
+    };
+    if omega.is_empty() {
+        return Err(SynthError::InvalidArgument {
+            what: "omega",
+            detail: "empty frequency grid".into(),
+        });
+    }
+    let mut sweep_opts = SweepOptions { refinement: Refinement::Off, ..SweepOptions::default() };
+    sweep_opts.lower.seed = opts.seed;
+    let fit_opts =
+        FitOptions { order: opts.fit_order, accept_log_error: opts.fit_accept_log_error };
+
+    let mut timing = MusynTiming::default();
+    let mut history: Vec<IterationRecord> = Vec::new();
+    let mut d: Option<DFit> = None;
+    // Best: (controller, peak, frequency, iteration, D fitted from its sweep).
+    let mut best: Option<(Ss, f64, f64, usize, Option<DFit>)> = None;
+    let mut stop = MusynStop::MaxIterations;
+    for iteration in 1..=max_iter {
+        let t0 = Instant::now();
+        let plant_d = match &d {
+            Some(d) => scaled_plant(p, d)?,
+            None => p.plant.clone(),
+        };
+        let hinf = match hinfsyn(
+            &HinfProblem { plant: &plant_d, nmeas: p.nmeas, ncon: p.ncon },
+            &opts.hinf,
+        ) {
+            Ok(h) => h,
+            Err(e) if best.is_none() => return Err(e),
+            Err(_) => {
+                stop = MusynStop::KStepFailed;
+                timing.k_step += t0.elapsed().as_secs_f64();
+                break;
+            }
+        };
+        let t1 = Instant::now();
+        timing.k_step += (t1 - t0).as_secs_f64();
+        let cl = lft_lower(p.plant, &hinf.controller, p.nmeas, p.ncon)?;
+        let sweep = mussv_system(&cl, p.structure, Some(&omega), &sweep_opts)?;
+        let t2 = Instant::now();
+        timing.mu_sweep += (t2 - t1).as_secs_f64();
+        let mu_peak = sweep.peak_upper;
+
+        let (fit_orders, fit_err) = match &d {
+            Some(d) => (d.orders(), d.max_log_error),
+            None => (vec![0; p.structure.blocks().len()], 0.0),
+        };
+        // Stopping tests that need no new fit.
+        let improved = best.as_ref().is_none_or(|b| mu_peak < b.1);
+        let target = opts.target_mu.is_some_and(|t| mu_peak < t);
+        let stalled = {
+            let mut peaks: Vec<f64> = history.iter().map(|r| r.mu_peak).collect();
+            peaks.push(mu_peak);
+            let n = peaks.len();
+            n > tol::MUSYN_STALL_WINDOW && {
+                let before = peaks[..n - tol::MUSYN_STALL_WINDOW]
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                let now = peaks.iter().copied().fold(f64::INFINITY, f64::min);
+                before - now < tol_rel * before
+            }
+        };
+        let last = iteration == max_iter || target || stalled;
+        // D-step: fit the scalings of this sweep (also for the best controller's report).
+        let new_d = if !last || improved {
+            Some(fit_scalings(&sweep.omega, &sweep.d, &fit_opts)?)
+        } else {
+            None
+        };
+        let t3 = Instant::now();
+        timing.fitting += (t3 - t2).as_secs_f64();
+        let record = IterationRecord {
+            iteration,
+            gamma: hinf.gamma,
+            mu_peak,
+            mu_peak_frequency: sweep.peak_frequency,
+            fit_orders,
+            fit_max_log_error: fit_err,
+            controller_order: hinf.controller.nstates(),
+            seconds: (t3 - t0).as_secs_f64(),
+            mu_curve: sweep.upper.clone(),
+        };
+        if let Some(cb) = opts.progress {
+            cb(&record);
+        }
+        history.push(record);
+        if improved {
+            best = Some((
+                hinf.controller.clone(),
+                mu_peak,
+                sweep.peak_frequency,
+                iteration,
+                new_d.clone(),
+            ));
+        }
+        if target {
+            stop = MusynStop::TargetReached;
+            break;
+        }
+        if stalled {
+            stop = MusynStop::NoImprovement;
+            break;
+        }
+        if last {
+            break;
+        }
+        d = new_d;
+    }
+    let Some((mut controller, mut mu_peak, mut mu_freq, best_iteration, d_scalings)) = best else {
+        return Err(SynthError::InvalidArgument {
+            what: "max_iter",
+            detail: "no iteration ran".into(),
+        });
+    };
+
+    let mut reduction = None;
+    if let Some(order) = opts.reduce_to.filter(|&r| r < controller.nstates()) {
+        let t = Instant::now();
+        let red = reduce_controller(
+            p.plant,
+            &controller,
+            p.nmeas,
+            p.ncon,
+            &ControllerMethod::HankelNorm(HankelOptions::order(order)),
+        )?;
+        let (mu_r, freq_r) = if red.closed_loop_stable {
+            let cl = lft_lower(p.plant, &red.reduced.system, p.nmeas, p.ncon)?;
+            let sw = mussv_system(&cl, p.structure, Some(&omega), &sweep_opts)?;
+            (sw.peak_upper, sw.peak_frequency)
+        } else {
+            (f64::INFINITY, f64::NAN)
+        };
+        let accepted = red.closed_loop_stable && mu_r <= mu_peak * (1.0 + margin);
+        reduction = Some(ReductionReport {
+            order: red.reduced.system.nstates(),
+            mu_peak: mu_r,
+            stable: red.closed_loop_stable,
+            accepted,
+        });
+        if accepted {
+            controller = red.reduced.system;
+            mu_peak = mu_r;
+            mu_freq = freq_r;
+        }
+        timing.reduction = t.elapsed().as_secs_f64();
+    }
+    let closed_loop = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
+    timing.total = start.elapsed().as_secs_f64();
+    Ok(MusynSolution {
+        controller,
+        mu_peak,
+        mu_peak_frequency: mu_freq,
+        best_iteration,
+        history,
+        omega,
+        d_scalings,
+        closed_loop,
+        converged: matches!(stop, MusynStop::TargetReached | MusynStop::NoImprovement),
+        stop,
+        robust_performance_margin: 1.0 / mu_peak,
+        reduction,
+        timing,
+    })
+}
