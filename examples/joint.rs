@@ -44,7 +44,15 @@ fn joint(a: f64, b: f64) -> Result<Ss, SsError> {
 
 fn fmt_poles(p: &[faer::c64]) -> String {
     p.iter()
-        .map(|z| if z.im == 0.0 { format!("{:.5}", z.re) } else { format!("{:.4}{:+.4}j", z.re, z.im) })
+        .map(
+            |z| {
+                if z.im == 0.0 {
+                    format!("{:.5}", z.re)
+                } else {
+                    format!("{:.4}{:+.4}j", z.re, z.im)
+                }
+            },
+        )
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -53,8 +61,16 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("dkit: the paper's joint models (docs/paper-reproduction.md)\n");
     println!(
         "{:<6}{:>8}{:>6}  {:<26}{:>9}{:>12}{:>12}  {:<26}{:>9}{:>9}",
-        "joint", "a", "b", "open-loop poles", "DC gain", "rise (s)", "settle (s)",
-        "LQR closed-loop poles", "rise (s)", "OS (%)"
+        "joint",
+        "a",
+        "b",
+        "open-loop poles",
+        "DC gain",
+        "rise (s)",
+        "settle (s)",
+        "LQR closed-loop poles",
+        "rise (s)",
+        "OS (%)"
     );
     let opts = StepInfoOptions::default();
     let mut joints = Vec::new();

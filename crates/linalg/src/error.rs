@@ -43,14 +43,18 @@ pub enum LinalgError {
     /// A swap of adjacent diagonal blocks in a (generalized) Schur form was rejected because
     /// it would have perturbed the form by more than the tolerance (the blocks' eigenvalues
     /// are too close: LAPACK's `trexc`/`tgexc` INFO = 1).
-    #[error("swapping the diagonal blocks at {index} was rejected: their eigenvalues are too close (ill-conditioned reordering)")]
+    #[error(
+        "swapping the diagonal blocks at {index} was rejected: their eigenvalues are too close (ill-conditioned reordering)"
+    )]
     SwapRejected {
         /// Index of the first row of the upper block.
         index: usize,
     },
     /// A block index passed to a (generalized) Schur block swap does not name the first row
     /// of a diagonal block that has another block below it.
-    #[error("index {index} is not the first row of a diagonal block followed by another block (order {n})")]
+    #[error(
+        "index {index} is not the first row of a diagonal block followed by another block (order {n})"
+    )]
     InvalidBlockIndex {
         /// The index passed.
         index: usize,
@@ -80,7 +84,9 @@ pub enum LinalgError {
     },
     /// A real logarithm (or square root) does not exist or is not unique: the matrix has an
     /// eigenvalue on the closed negative real axis (zero included).
-    #[error("{what}: the matrix has the eigenvalue {re} + {im}i on the closed negative real axis, so it has no real principal logarithm")]
+    #[error(
+        "{what}: the matrix has the eigenvalue {re} + {im}i on the closed negative real axis, so it has no real principal logarithm"
+    )]
     NegativeRealEigenvalue {
         /// Which computation.
         what: &'static str,

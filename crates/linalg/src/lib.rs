@@ -15,9 +15,9 @@ pub mod balance;
 pub mod cond;
 pub mod error;
 pub mod expm;
-pub mod logm;
 #[cfg(feature = "nalgebra")]
 pub mod interop;
+pub mod logm;
 pub mod qz;
 pub mod schur;
 pub mod tol;

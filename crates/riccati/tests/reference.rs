@@ -27,7 +27,6 @@ fn rel_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
     testkit::frob((a - b).as_ref()) / testkit::frob(b.as_ref()).max(f64::MIN_POSITIVE)
 }
 
-
 /// `x ≤ bound`, false for NaN.
 fn within(x: f64, bound: f64) -> bool {
     x <= bound
