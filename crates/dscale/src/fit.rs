@@ -15,8 +15,8 @@
 //! 2. [`spectral`]: spectral factorisation of N and M (left-half-plane roots) gives D and,
 //!    because D is minimum phase, a stable D⁻¹; both are realized as cascades of
 //!    first/second-order sections.
-//! 3. Order selection: orders 0, 1, … are fitted in turn (each bracket starts at the error
-//!    previous order's solution) and the smallest whose error is at most
+//! 3. Order selection: orders 0, 1, … are fitted in turn (each starts from the previous
+//!    order's solution) and the smallest whose error is at most
 //!    [`FitOptions::accept_log_error`] is chosen; or one given order.
 //!
 //! The error reported is measured on the realization itself, `max_k |ln|D(jω_k)| − ln d_k|`.
@@ -199,7 +199,7 @@ fn realize_fit(
 /// * `opts` — order selection and acceptance threshold.
 ///
 /// # Tolerances
-/// Bisection width [`tol::FIT_T_ABS`] + [`tol::FIT_T_REL`]·t, margin floor
+/// Dinkelbach stopping [`tol::FIT_T_ABS`] + [`tol::FIT_T_REL`]·t, optimality floor
 /// [`tol::FIT_MARGIN_FLOOR`], axis-root test [`tol::FIT_AXIS_ROOT`], acceptance
 /// [`tol::FIT_ACCEPT_LOG_ERROR`].
 ///
@@ -209,7 +209,7 @@ fn realize_fit(
 /// rejects an LP (a bug); [`DscaleError::Statespace`] if a root finder fails.
 ///
 /// # Method
-/// Log-Chebyshev LP bisection on |D|² = N(ω²)/M(ω²), spectral factorisation, cascade
+/// Log-Chebyshev fit by Dinkelbach LPs on |D|² = N(ω²)/M(ω²), spectral factorisation, cascade
 /// realization (module documentation). Orders whose LP finds nothing better than the
 /// previous order keep the previous fit.
 ///

@@ -119,24 +119,27 @@ pub const FIT_MAX_ORDER: usize = 5;
 /// from the peak); tighter fits cost states without moving the D-K iteration.
 pub const FIT_ACCEPT_LOG_ERROR: f64 = 0.05;
 
-/// Absolute stopping width of the bisection on the log-Chebyshev level t (in nepers of
-/// |D|², i.e. half of it on |D|): stop when `t_hi − t_lo ≤ FIT_T_ABS + FIT_T_REL·t_hi`.
-/// 1e-4 neper is far below any accepted fit error, so the last bisection steps cannot
-/// change the order selected.
+/// The fit's bracket `[t_lo, t]` on the optimal log-Chebyshev level (nepers of |D|², twice
+/// those of |D|) is shrunk until `t − t_lo ≤ FIT_T_ABS + FIT_T_REL·t`. 1e-4 neper is far
+/// below any accepted fit error, so further steps cannot change the order selected.
 pub const FIT_T_ABS: f64 = 1e-4;
 
-/// Relative stopping width of the bisection on t (see [`FIT_T_ABS`]): the optimum is only
+/// Relative part of the fit's bracket width (see [`FIT_T_ABS`]): the optimal level is only
 /// needed to 1 % of itself to compare orders.
 pub const FIT_T_REL: f64 = 1e-2;
 
-/// Largest number of LP solves for one order of one fit (bisection with Dinkelbach-type
-/// updates converges in about 10; the limit guards against clarabel failures repeating).
-pub const FIT_MAX_SOLVES: usize = 40;
+/// A fit takes pure Dinkelbach steps (LP at the current level) while each lowers the level
+/// by more than this fraction, then bisects: Dinkelbach steps gain a lot far from the
+/// optimum but can stall on ill-conditioned data, where bisection still halves the bracket.
+pub const FIT_DINKELBACH_GAIN: f64 = 0.1;
 
-/// Margin of the LP below which a level t counts as infeasible: the LP maximises a common
-/// slack s of all inequalities (rows normalised to O(1) entries); `s ≤ FIT_MARGIN_FLOOR`
-/// is within clarabel's feasibility tolerance ([`SDP_TOL`]) times a safety factor 10 and
-/// proves nothing.
+/// Largest number of LP solves for one order of one fit (the Dinkelbach iteration needs
+/// 3–10; the limit guards against slow progress on degenerate data).
+pub const FIT_MAX_SOLVES: usize = 30;
+
+/// The Dinkelbach LP of a fit minimises the largest relative excess s of all ratios over
+/// the current level; `s ≥ −FIT_MARGIN_FLOOR` means no improvement within clarabel's
+/// feasibility tolerance ([`SDP_TOL`]) times a safety factor 10: the level is optimal.
 pub const FIT_MARGIN_FLOOR: f64 = 1e-7;
 
 /// Decades by which the positivity/range grid of a fit extends beyond the data on each

@@ -82,6 +82,11 @@ pub struct DiscretizationReport {
     pub worst_frequency: f64,
     /// `max e_w(ω)`.
     pub max_relative_error_warped: f64,
+    /// Edge of the controller's working band, `nyquist / margin` (rad/s).
+    pub band_edge: f64,
+    /// `max e(ω)` over `ω ≤ band_edge`: the deviation where the controller is meant to act
+    /// (near Nyquist every hold deviates by construction).
+    pub max_relative_error_in_band: f64,
     /// Grid points skipped because a pole lies on them.
     pub skipped_points: usize,
     /// Human-readable warnings (coarse sample time, unstable controller, poles close to
@@ -149,7 +154,8 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
             opts.nyquist_margin
         )));
     }
-    let npts = if opts.frequency_points == 0 { tol::FREQUENCY_POINTS } else { opts.frequency_points };
+    let npts =
+        if opts.frequency_points == 0 { tol::FREQUENCY_POINTS } else { opts.frequency_points };
     let kd = c2d(k, ts, opts.method)?;
     let pd = poles(&kd)?;
     let pc = poles(k)?;
@@ -175,7 +181,9 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
             z.norm() * ts
         ));
     }
-    if let Some(z) = pd.iter().filter(|z| z.norm() < 1.0).find(|z| 1.0 - z.norm() < tol::FLOAT_POLE_PROXIMITY) {
+    if let Some(z) =
+        pd.iter().filter(|z| z.norm() < 1.0).find(|z| 1.0 - z.norm() < tol::FLOAT_POLE_PROXIMITY)
+    {
         warnings.push(format!(
             "discrete pole {z} has 1 − |z| = {:.3e}: in single precision (float) its coefficient rounding changes the low-frequency gain by ≈ {:.1e} relative; prefer double",
             1.0 - z.norm(),
@@ -183,7 +191,11 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
         ));
     }
     // Frequency grid.
-    let slowest = pc.iter().map(|z| z.norm()).filter(|&r| r > tol::EPS * fastest.max(1.0)).fold(f64::INFINITY, f64::min);
+    let slowest = pc
+        .iter()
+        .map(|z| z.norm())
+        .filter(|&r| r > tol::EPS * fastest.max(1.0))
+        .fold(f64::INFINITY, f64::min);
     let hi = tol::NYQUIST_GRID_FRACTION * nyquist;
     let lo = slowest.min(nyquist) / 10f64.powf(tol::LOW_FREQUENCY_DECADES);
     let omega = if npts == 1 { vec![hi] } else { logspace(lo.log10(), hi.log10(), npts) };
@@ -215,6 +227,8 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
     let peak = den.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max);
     let peak_w = den_w.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max);
     let (mut max_e, mut worst, mut max_w) = (0.0_f64, f64::NAN, 0.0_f64);
+    let band_edge = nyquist / margin;
+    let mut max_band = 0.0_f64;
     for i in 0..omega.len() {
         if !num[i].is_finite() {
             continue;
@@ -222,7 +236,8 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
         let floor = tol::RELATIVE_ERROR_FLOOR * peak;
         let e = if den[i].max(floor) > 0.0 { num[i] / den[i].max(floor) } else { num[i] };
         let floor_w = tol::RELATIVE_ERROR_FLOOR * peak_w;
-        let ew = if den_w[i].max(floor_w) > 0.0 { num_w[i] / den_w[i].max(floor_w) } else { num_w[i] };
+        let ew =
+            if den_w[i].max(floor_w) > 0.0 { num_w[i] / den_w[i].max(floor_w) } else { num_w[i] };
         err[i] = e;
         err_w[i] = ew;
         if e > max_e || worst.is_nan() {
@@ -230,6 +245,9 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
             worst = omega[i];
         }
         max_w = max_w.max(ew);
+        if omega[i] <= band_edge {
+            max_band = max_band.max(e);
+        }
     }
     Ok(DiscretizationReport {
         discrete: kd,
@@ -248,6 +266,8 @@ pub fn discretize(k: &Ss, ts: f64, opts: &DiscretizeOptions) -> Result<Discretiz
         max_relative_error: max_e,
         worst_frequency: worst,
         max_relative_error_warped: max_w,
+        band_edge,
+        max_relative_error_in_band: max_band,
         skipped_points: skipped,
         warnings,
     })
@@ -264,8 +284,17 @@ mod tests {
 
     #[test]
     fn tustin_has_no_warped_error_and_zoh_has_some() {
-        let k = Ss::new(mat![[0.0, 1.0], [-100.0, -2.0]], mat![[0.0], [100.0]], mat![[1.0, 0.1]], mat![[0.5]]).unwrap();
-        let opts = DiscretizeOptions { method: Discretization::Tustin { prewarp: Some(10.0) }, ..Default::default() };
+        let k = Ss::new(
+            mat![[0.0, 1.0], [-100.0, -2.0]],
+            mat![[0.0], [100.0]],
+            mat![[1.0, 0.1]],
+            mat![[0.5]],
+        )
+        .unwrap();
+        let opts = DiscretizeOptions {
+            method: Discretization::Tustin { prewarp: Some(10.0) },
+            ..Default::default()
+        };
         let t = discretize(&k, 0.01, &opts).unwrap();
         assert!(t.max_relative_error_warped < 1e-10, "{}", t.max_relative_error_warped);
         // Pre-warped at ω = 10: exact there, so the unwarped error is small near 10 rad/s.
@@ -286,6 +315,14 @@ mod tests {
         let fine = discretize(&lag(100.0), 1e-4, &DiscretizeOptions::default()).unwrap();
         assert!(fine.sample_time_ok);
         assert!(fine.max_relative_error < r.max_relative_error);
+        // The ZOH's half-sample lag at the band edge is ω·ts/2 = π/(2·margin) ≈ 0.157 rad.
+        let lag = std::f64::consts::PI / (2.0 * fine.margin);
+        assert!(
+            (fine.max_relative_error_in_band - lag).abs() < 0.02,
+            "{}",
+            fine.max_relative_error_in_band
+        );
+        assert!(fine.max_relative_error_in_band <= fine.max_relative_error);
     }
 
     #[test]
@@ -297,12 +334,21 @@ mod tests {
     #[test]
     fn bad_arguments() {
         let k = lag(1.0);
-        assert!(matches!(discretize(&k, -1.0, &DiscretizeOptions::default()), Err(ExportError::Ss(_))));
+        assert!(matches!(
+            discretize(&k, -1.0, &DiscretizeOptions::default()),
+            Err(ExportError::Ss(_))
+        ));
         let bad = DiscretizeOptions { nyquist_margin: -2.0, ..Default::default() };
         assert!(matches!(discretize(&k, 0.1, &bad), Err(ExportError::InvalidOption(_))));
         let kd = c2d(&k, 0.1, Discretization::Zoh).unwrap();
-        assert!(matches!(discretize(&kd, 0.1, &DiscretizeOptions::default()), Err(ExportError::Ss(_))));
-        let prewarp = DiscretizeOptions { method: Discretization::Tustin { prewarp: Some(100.0) }, ..Default::default() };
+        assert!(matches!(
+            discretize(&kd, 0.1, &DiscretizeOptions::default()),
+            Err(ExportError::Ss(_))
+        ));
+        let prewarp = DiscretizeOptions {
+            method: Discretization::Tustin { prewarp: Some(100.0) },
+            ..Default::default()
+        };
         assert!(discretize(&k, 0.1, &prewarp).is_err());
     }
 }

@@ -49,7 +49,9 @@ pub enum ExportError {
     )]
     NotDiscrete,
     /// A controller without inputs or without outputs has nothing to compute.
-    #[error("the controller has {inputs} inputs and {outputs} outputs; code generation needs at least one of each")]
+    #[error(
+        "the controller has {inputs} inputs and {outputs} outputs; code generation needs at least one of each"
+    )]
     NoSignals {
         /// Number of controller inputs (measurements `y`).
         inputs: usize,
@@ -57,7 +59,9 @@ pub enum ExportError {
         outputs: usize,
     },
     /// Saturation limits that are NaN or in the wrong order.
-    #[error("saturation limits of output {index} are invalid: lower = {lower}, upper = {upper} (need lower ≤ upper, no NaN)")]
+    #[error(
+        "saturation limits of output {index} are invalid: lower = {lower}, upper = {upper} (need lower ≤ upper, no NaN)"
+    )]
     BadLimits {
         /// Output index.
         index: usize,

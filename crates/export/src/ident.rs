@@ -6,20 +6,97 @@ use crate::error::{ExportError, Result};
 /// C prefix, a Rust module and a MATLAB variable).
 const RESERVED: &[&str] = &[
     // C99 keywords.
-    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
-    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
-    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
-    "union", "unsigned", "void", "volatile", "while",
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
     // Rust keywords (strict and reserved) not already listed.
-    "as", "async", "await", "crate", "dyn", "false", "fn", "impl", "in", "let", "loop", "match",
-    "mod", "move", "mut", "pub", "ref", "self", "super", "trait", "true", "type", "unsafe", "use",
-    "where", "abstract", "become", "box", "final", "macro", "override", "priv", "try", "typeof",
-    "unsized", "virtual", "yield", "core", "std",
+    "as",
+    "async",
+    "await",
+    "crate",
+    "dyn",
+    "false",
+    "fn",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "self",
+    "super",
+    "trait",
+    "true",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "abstract",
+    "become",
+    "box",
+    "final",
+    "macro",
+    "override",
+    "priv",
+    "try",
+    "typeof",
+    "unsized",
+    "virtual",
+    "yield",
+    "core",
+    "std",
     // MATLAB keywords not already listed.
-    "catch", "classdef", "elseif", "end", "function", "global", "methods", "otherwise",
-    "parfor", "persistent", "properties", "events", "spmd",
+    "catch",
+    "classdef",
+    "elseif",
+    "end",
+    "function",
+    "global",
+    "methods",
+    "otherwise",
+    "parfor",
+    "persistent",
+    "properties",
+    "events",
+    "spmd",
     // Names the generated code itself uses.
-    "ss", "state",
+    "ss",
+    "state",
 ];
 
 /// Longest accepted name (MATLAB's `namelengthmax`).
@@ -52,15 +129,15 @@ pub fn check_identifier(name: &str) -> Result<()> {
 }
 
 /// `x` with 17 significant digits in scientific notation (C's `%.17e` minus one digit, i.e.
-/// the precision of `%.17g`): enough to round-trip every `f64` exactly. Zero prints as `0`.
+/// the precision of `%.17g`): enough to round-trip every `f64` exactly. Zero prints as `0.0`.
 pub(crate) fn f64_17(x: f64) -> String {
-    if x == 0.0 { "0".to_owned() } else { format!("{x:.16e}") }
+    if x == 0.0 { "0.0".to_owned() } else { format!("{x:.16e}") }
 }
 
 /// `x` rounded to `f32`, with 9 significant digits (enough to round-trip every `f32`).
 pub(crate) fn f32_9(x: f64) -> String {
     let y = x as f32;
-    if y == 0.0 { "0".to_owned() } else { format!("{y:.8e}") }
+    if y == 0.0 { "0.0".to_owned() } else { format!("{y:.8e}") }
 }
 
 #[cfg(test)]
@@ -88,6 +165,6 @@ mod tests {
                 assert_eq!(f32_9(x).parse::<f32>().unwrap(), y);
             }
         }
-        assert_eq!(f64_17(0.0), "0");
+        assert_eq!(f64_17(0.0), "0.0");
     }
 }

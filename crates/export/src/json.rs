@@ -216,4 +216,30 @@ mod tests {
         let bad_names = r#"{"a": [[1]], "b": [[1]], "c": [[1]], "d": [[0]], "inputs": ["a", "b"]}"#;
         assert!(matches!(from_json_str(bad_names), Err(ExportError::Ss(_))));
     }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+        use testkit::strategies::{random_mat, random_stable, rng, seed};
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(48))]
+            #[test]
+            fn json_round_trip_is_exact(s in seed(), n in 0usize..7, m in 1usize..4, p in 1usize..4, discrete in any::<bool>()) {
+                let mut r = rng(s);
+                let scale = 10f64.powi((s % 13) as i32 - 6);
+                let a = random_stable(&mut r, n) * faer::Scale(scale);
+                let b = random_mat(&mut r, n, m);
+                let c = random_mat(&mut r, p, n) * faer::Scale(1.0 / 3.0);
+                let d = random_mat(&mut r, p, m);
+                let k = if discrete {
+                    Ss::new_discrete(a, b, c, d, 1e-3 * (1.0 + (s % 7) as f64 / 3.0)).unwrap()
+                } else {
+                    Ss::new(a, b, c, d).unwrap()
+                };
+                let back = from_json_str(&to_json_string(&k)).unwrap();
+                prop_assert_eq!(back, k);
+            }
+        }
+    }
 }

@@ -19,6 +19,7 @@
 //! Architecture invariant: `export` produces text and data; it never prints and never
 //! touches the file system (the CLI writes the files).
 
+mod bundle;
 mod codegen;
 mod discretize;
 pub mod error;
@@ -28,7 +29,10 @@ mod matlab;
 mod realization;
 pub mod tol;
 
-pub use codegen::{AntiWindup, CCode, CodegenOptions, Precision, RustCode, Saturation, generate_c, generate_rust};
+pub use bundle::{ExportBundle, ExportOptions, export_controller};
+pub use codegen::{
+    AntiWindup, CCode, CodegenOptions, Precision, RustCode, Saturation, generate_c, generate_rust,
+};
 pub use discretize::{DiscretizationReport, DiscretizeOptions, discretize};
 pub use error::ExportError;
 pub use ident::check_identifier;

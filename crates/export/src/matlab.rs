@@ -29,7 +29,8 @@ fn matrix(out: &mut String, var: &str, m: MatRef<'_, f64>) {
 }
 
 fn cell(names: &[String]) -> String {
-    let quoted: Vec<String> = names.iter().map(|s| format!("'{}'", s.replace('\'', "''"))).collect();
+    let quoted: Vec<String> =
+        names.iter().map(|s| format!("'{}'", s.replace('\'', "''"))).collect();
     format!("{{{}}}", quoted.join(", "))
 }
 
@@ -112,10 +113,15 @@ pub(crate) mod tests {
 
     #[test]
     fn script_shape_and_numbers() {
-        let k = Ss::new(mat![[-1.0, 0.1], [0.0, -1.0 / 3.0]], mat![[1.0], [0.0]], mat![[1e-300, 7.0]], mat![[0.25]])
-            .unwrap()
-            .with_input_names(["it's"])
-            .unwrap();
+        let k = Ss::new(
+            mat![[-1.0, 0.1], [0.0, -1.0 / 3.0]],
+            mat![[1.0], [0.0]],
+            mat![[1e-300, 7.0]],
+            mat![[0.25]],
+        )
+        .unwrap()
+        .with_input_names(["it's"])
+        .unwrap();
         let s = to_matlab(&k, "Kc", &["line one\nline two".into()]).unwrap();
         assert!(s.contains("% line two\n"));
         assert!(s.contains("Kc = ss(A, B, C, D);"));
@@ -132,5 +138,34 @@ pub(crate) mod tests {
         assert!(s.contains("A = zeros(0, 0);"));
         assert_eq!(parse_matrix(&s, "B").ncols(), 2);
         assert_eq!(parse_matrix(&s, "C").nrows(), 1);
+    }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+        use testkit::strategies::{random_mat, random_stable, rng, seed};
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(48))]
+            #[test]
+            fn script_numbers_parse_back_exactly(s in seed(), n in 0usize..7, m in 1usize..4, p in 1usize..4) {
+                let mut r = rng(s);
+                let scale = 10f64.powi((s % 17) as i32 - 8);
+                let k = Ss::new_discrete(
+                    random_stable(&mut r, n) * faer::Scale(scale),
+                    random_mat(&mut r, n, m),
+                    random_mat(&mut r, p, n) * faer::Scale(1.0 / 7.0),
+                    random_mat(&mut r, p, m),
+                    0.01,
+                )
+                .unwrap();
+                let script = to_matlab(&k, "K", &[]).unwrap();
+                prop_assert_eq!(parse_matrix(&script, "A"), k.a().to_owned());
+                prop_assert_eq!(parse_matrix(&script, "B"), k.b().to_owned());
+                prop_assert_eq!(parse_matrix(&script, "C"), k.c().to_owned());
+                prop_assert_eq!(parse_matrix(&script, "D"), k.d().to_owned());
+                prop_assert!(script.contains("K = ss(A, B, C, D, 1.0000000000000000e-2);"));
+            }
+        }
     }
 }

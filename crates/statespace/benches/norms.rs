@@ -1,11 +1,15 @@
 //! Criterion bench of `hinfnorm` (Bruinsma–Steinbuch) on random stable 2×2 systems,
-//! n = 50, 100, 200, single-threaded (faer `Par::Seq`), and of `h2norm` for comparison.
+//! n = 50, 100, 200, single-threaded (faer `Par::Seq`), of `h2norm` for comparison, and of one
+//! frequency-response point `HessenbergRealization::evaluate` (Laub 1981), the inner kernel
+//! of `hinfnorm` and of the μ sweep.
 //!
 //! Run with `cargo bench -p statespace --bench norms`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::Mat;
+use faer::c64;
 use statespace::Ss;
+use statespace::freq::HessenbergRealization;
 use statespace::norm::{h2norm, hinfnorm};
 use std::hint::black_box;
 use testkit::strategies::{random_mat, random_stable, rng};
@@ -28,6 +32,10 @@ fn norms(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("h2norm", n), &g, |bch, g| {
             bch.iter(|| h2norm(black_box(g)).expect("stable system"))
+        });
+        let hr = HessenbergRealization::new(&g).expect("Householder reduction");
+        group.bench_with_input(BenchmarkId::new("evaluate", n), &hr, |bch, hr| {
+            bch.iter(|| hr.evaluate(black_box(c64::new(0.0, 1.3))).expect("not a pole"))
         });
     }
     group.finish();

@@ -79,8 +79,24 @@ impl HessenbergRealization {
     }
 
     /// `G(s) = C̃ (sI − H)⁻¹ B̃ + D` at a complex point `s`, or `None` when `s` is a pole to
-    /// working precision.
+    /// working precision. Uses this thread's reusable workspace (see [`WORKSPACE`]).
     fn eval(&self, s: c64) -> Option<Eval> {
+        WORKSPACE.with(|w| match w.try_borrow_mut() {
+            Ok(mut buf) => self.eval_in(s, &mut buf),
+            // Only reachable through re-entrancy, which `eval_in` never does; stay correct anyway.
+            Err(_) => self.eval_in(s, &mut Vec::new()),
+        })
+    }
+
+    /// The kernel of [`Self::eval`] on the workspace `buf` (grown as needed, never shrunk).
+    ///
+    /// Layout: `buf` holds the augmented matrix `W = [sI − H | B̃]` (n × (n+m)) **row-major**,
+    /// row `i` at `buf[i·ld ..][..ld]` with `ld = n + m`, followed by `X` (n × m, column-major).
+    /// Gaussian elimination of the subdiagonal with partial pivoting between rows `k` and
+    /// `k+1` is then a swap and an axpy of two contiguous row segments, and the back
+    /// substitution `U X = Y` runs dot products along contiguous rows of `U`: every inner loop
+    /// is unit-stride, whereas the same row operations on a column-major matrix stride by `n`.
+    fn eval_in(&self, s: c64, buf: &mut Vec<c64>) -> Option<Eval> {
         let n = self.h.nrows();
         let (p, m) = (self.d.nrows(), self.d.ncols());
         let mut value = Mat::<c64>::from_fn(p, m, |i, j| c64::new(self.d[(i, j)], 0.0));
@@ -90,73 +106,86 @@ impl HessenbergRealization {
         let scale = self.h_norm + s.norm() * (n as f64).sqrt();
         let tiny = tol::SINGULAR * n as f64 * scale.max(1.0);
         let zero = c64::new(0.0, 0.0);
-        // M = sI − H (upper Hessenberg) and X = B̃.
-        let mut mm = Mat::<c64>::from_fn(n, n, |i, j| {
-            if i > j + 1 {
-                zero
-            } else {
-                let hij = c64::new(-self.h[(i, j)], 0.0);
-                if i == j { hij + s } else { hij }
+        let ld = n + m;
+        let need = n * ld + n * m;
+        if buf.len() < need {
+            buf.resize(need, zero);
+        }
+        let (w, xs) = buf.split_at_mut(n * ld);
+        let xs = &mut xs[..n * m];
+        self.fill_augmented(s, w, ld);
+
+        // Hessenberg LU with partial pivoting between rows k and k+1, on [M | B̃].
+        for k in 0..n - 1 {
+            let (head, tail) = w.split_at_mut((k + 1) * ld);
+            let rk = &mut head[k * ld + k..];
+            let rk1 = &mut tail[k..ld];
+            if rk1[0].norm() > rk[0].norm() {
+                rk.swap_with_slice(rk1);
             }
-        });
-        let mut x = Mat::<c64>::from_fn(n, m, |i, j| c64::new(self.b[(i, j)], 0.0));
-        // Hessenberg LU with partial pivoting between rows k and k+1.
-        for k in 0..n.saturating_sub(1) {
-            if mm[(k + 1, k)].norm() > mm[(k, k)].norm() {
-                for j in k..n {
-                    let t = mm[(k, j)];
-                    mm[(k, j)] = mm[(k + 1, j)];
-                    mm[(k + 1, j)] = t;
-                }
-                for j in 0..m {
-                    let t = x[(k, j)];
-                    x[(k, j)] = x[(k + 1, j)];
-                    x[(k + 1, j)] = t;
-                }
-            }
-            let piv = mm[(k, k)];
+            let piv = rk[0];
             if piv.norm() <= tiny {
                 return None;
             }
-            let l = mm[(k + 1, k)] / piv;
-            mm[(k + 1, k)] = zero;
-            for j in k + 1..n {
-                let t = mm[(k, j)];
-                mm[(k + 1, j)] -= l * t;
-            }
-            for j in 0..m {
-                let t = x[(k, j)];
-                x[(k + 1, j)] -= l * t;
-            }
+            let l = rk1[0] / piv;
+            rk1[0] = zero;
+            axpy_neg(l, &rk[1..], &mut rk1[1..]);
         }
         let mut min_piv = f64::INFINITY;
         for k in 0..n {
-            min_piv = min_piv.min(mm[(k, k)].norm());
+            min_piv = min_piv.min(w[k * ld + k].norm());
         }
         if min_piv <= tiny {
             return None;
         }
-        // Back substitution U X = X.
+
+        // Back substitution U X = Y, Y = the last m columns of W, by rows of U.
         for j in 0..m {
+            let x = &mut xs[j * n..(j + 1) * n];
             for i in (0..n).rev() {
-                let mut acc = x[(i, j)];
-                for k in i + 1..n {
-                    acc -= mm[(i, k)] * x[(k, j)];
-                }
-                x[(i, j)] = acc / mm[(i, i)];
+                let row = &w[i * ld..(i + 1) * ld];
+                let acc = row[n + j] - dot(&row[i + 1..n], &x[i + 1..n]);
+                x[i] = acc / row[i];
             }
         }
-        // value += C̃ X.
+        // value += C̃ X, column by column of C̃ (unit stride).
         for j in 0..m {
-            for i in 0..p {
-                let mut acc = zero;
-                for k in 0..n {
-                    acc += x[(k, j)] * self.c[(i, k)];
+            let x = &xs[j * n..(j + 1) * n];
+            for (k, &xk) in x.iter().enumerate() {
+                let ck = self.c.col(k);
+                for i in 0..p {
+                    value[(i, j)] += xk * ck[i];
                 }
-                value[(i, j)] += acc;
             }
         }
         Some(Eval { value, rel_pivot: min_piv / scale.max(f64::MIN_POSITIVE) })
+    }
+
+    /// Writes `W = [sI − H | B̃]` row-major into `w` (row stride `ld = n + m`). Only entries
+    /// from the subdiagonal on are written (`W[i, j]` for `j ≥ i − 1`): the elimination never
+    /// reads the others. `H` is column-major, so it is read in tiles of [`TILE`] columns, which
+    /// keeps the strided reads within a few cache lines per tile.
+    fn fill_augmented(&self, s: c64, w: &mut [c64], ld: usize) {
+        let n = self.h.nrows();
+        let m = self.b.ncols();
+        for jb in (0..n).step_by(TILE) {
+            let je = (jb + TILE).min(n);
+            // Rows meeting columns jb..je from the subdiagonal on: i ≤ j + 1 < je + 1.
+            for i in 0..(je + 1).min(n) {
+                let j0 = jb.max(i.saturating_sub(1));
+                let row = &mut w[i * ld..(i + 1) * ld];
+                for j in j0..je {
+                    row[j] = c64::new(-self.h[(i, j)], 0.0);
+                }
+            }
+        }
+        for i in 0..n {
+            w[i * ld + i] += s;
+            let row = &mut w[i * ld + n..(i + 1) * ld];
+            for j in 0..m {
+                row[j] = c64::new(self.b[(i, j)], 0.0);
+            }
+        }
     }
 
     /// `G(s)` at a complex point.
@@ -213,6 +242,49 @@ fn hessenberg(a: faer::MatRef<'_, f64>) -> (Mat<f64>, Option<Mat<f64>>) {
         }
     }
     (h, Some(q))
+}
+
+/// Columns of `H` per tile when [`HessenbergRealization`] copies it into the row-major
+/// workspace (8 `f64` = one 64-byte cache line per column; 16 columns keep a tile's reads in
+/// 16 lines).
+const TILE: usize = 16;
+
+thread_local! {
+    /// Per-thread workspace of the frequency-response kernel, reused across points so that an
+    /// evaluation allocates only its `p × m` result. It keeps the largest size met on this
+    /// thread: `n·(n + 2m)` complex numbers.
+    static WORKSPACE: std::cell::RefCell<Vec<c64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// `y ← y − l·x` on complex slices of equal length, in real arithmetic so it vectorises.
+#[inline]
+fn axpy_neg(l: c64, x: &[c64], y: &mut [c64]) {
+    let (lr, li) = (l.re, l.im);
+    for (yk, xk) in y.iter_mut().zip(x) {
+        let (xr, xi) = (xk.re, xk.im);
+        yk.re -= lr * xr - li * xi;
+        yk.im -= lr * xi + li * xr;
+    }
+}
+
+/// `Σ aₖ bₖ` (no conjugation), with four independent accumulators to break the add chain.
+#[inline]
+fn dot(a: &[c64], b: &[c64]) -> c64 {
+    let mut acc = [0.0_f64; 8];
+    let (ac, ar) = (a.chunks_exact(4), a.chunks_exact(4).remainder());
+    let br = b.chunks_exact(4).remainder();
+    for (x, y) in ac.zip(b.chunks_exact(4)) {
+        for t in 0..4 {
+            acc[2 * t] += x[t].re * y[t].re - x[t].im * y[t].im;
+            acc[2 * t + 1] += x[t].re * y[t].im + x[t].im * y[t].re;
+        }
+    }
+    let (mut re, mut im) = (acc[0] + acc[2] + acc[4] + acc[6], acc[1] + acc[3] + acc[5] + acc[7]);
+    for (x, y) in ar.iter().zip(br) {
+        re += x.re * y.re - x.im * y.im;
+        im += x.re * y.im + x.im * y.re;
+    }
+    c64::new(re, im)
 }
 
 /// The evaluation point of frequency `w` (rad/s) in the model's time domain.
@@ -473,6 +545,40 @@ mod tests {
         let gd = Ss::new_discrete(mat![[0.5]], mat![[1.0]], mat![[1.0]], mat![[0.0]], 0.1).unwrap();
         let grid = frequency_grid(&gd, 10).unwrap();
         assert!((grid.last().unwrap() - std::f64::consts::PI / 0.1).abs() < 1e-12);
+    }
+
+    /// Sizes across the copy tile (16) up to n = 200, continuous and discrete, and the per-thread
+    /// workspace reused from a large system to a smaller one with more inputs: the Hessenberg
+    /// kernel agrees with the dense complex LU solve.
+    #[test]
+    fn hessenberg_equals_dense_across_tile_sizes() {
+        for (n, m, p) in [
+            (200, 2, 2),
+            (1, 1, 1),
+            (2, 3, 1),
+            (3, 1, 2),
+            (15, 2, 3),
+            (16, 1, 1),
+            (17, 4, 2),
+            (33, 5, 3),
+        ] {
+            let mut r = rng(n as u64 + 7);
+            let a = random_mat(&mut r, n, n);
+            let g = Ss::new(
+                a,
+                random_mat(&mut r, n, m),
+                random_mat(&mut r, p, n),
+                random_mat(&mut r, p, m),
+            )
+            .unwrap();
+            let hr = HessenbergRealization::new(&g).unwrap();
+            for s in [c64::new(0.0, 0.37), c64::new(0.0, 41.0), c64::new(-0.2, 3.0)] {
+                let want = dense(&g, s);
+                let got = hr.evaluate(s).unwrap();
+                let scale = 1.0 + want.norm_l2();
+                assert!(max_diff(&got, &want) <= 1e-10 * scale, "n = {n}, s = {s}");
+            }
+        }
     }
 
     proptest! {

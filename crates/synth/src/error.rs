@@ -128,9 +128,7 @@ pub enum SynthError {
         tol: f64,
     },
     /// The controller's loop with `D22` (`I + D_K D22`) is singular.
-    #[error(
-        "the loop shift for D22 is ill posed: I + DK·D22 is singular (rcond = {rcond:e})"
-    )]
+    #[error("the loop shift for D22 is ill posed: I + DK·D22 is singular (rcond = {rcond:e})")]
     IllPosedLoop {
         /// Reciprocal condition number of `I + D_K D22`.
         rcond: f64,

@@ -4,10 +4,10 @@
 //!
 //! With `D11 = 0`, `D12` of full column rank and `D21` of full row rank, the optimal
 //! controller is the observer-based one of the two decoupled Riccati equations
-//! $$ A^\top X + X A - (X B_2 + C_1^\top D_{12})(D_{12}^\top D_{12})^{-1}(B_2^\top X + D_{12}^\top C_1)
-//!    + C_1^\top C_1 = 0, $$
-//! $$ A Y + Y A^\top - (Y C_2^\top + B_1 D_{21}^\top)(D_{21} D_{21}^\top)^{-1}(C_2 Y + D_{21} B_1^\top)
-//!    + B_1 B_1^\top = 0, $$
+//! $$ A^\top X + X A - (X B_2 + C_1^\top D_{12})(D_{12}^\top D_{12})^{-1}(B_2^\top X + D_{12}^\top C_1) +
+//!    C_1^\top C_1 = 0, $$
+//! $$ A Y + Y A^\top - (Y C_2^\top + B_1 D_{21}^\top)(D_{21} D_{21}^\top)^{-1}(C_2 Y + D_{21} B_1^\top) +
+//!    B_1 B_1^\top = 0, $$
 //! `F = −(D12ᵀD12)⁻¹(B2ᵀX + D12ᵀC1)`, `L = −(YC2ᵀ + B1D21ᵀ)(D21D21ᵀ)⁻¹` and
 //! `K = [A + B2F + LC2, −L; F, 0]`, shifted back for `D22 ≠ 0`.
 //!
@@ -121,7 +121,13 @@ pub fn h2syn(p: &H2Problem<'_>, opts: &H2Options) -> Result<H2Solution> {
     let rx = sym(d12.transpose() * d12);
     let sx = c1.transpose() * d12;
     let xs = care(
-        &CareProblem { a: a.as_ref(), b: b2.as_ref(), q: qx.as_ref(), r: rx.as_ref(), s: Some(sx.as_ref()) },
+        &CareProblem {
+            a: a.as_ref(),
+            b: b2.as_ref(),
+            q: qx.as_ref(),
+            r: rx.as_ref(),
+            s: Some(sx.as_ref()),
+        },
         &opts.riccati,
     )?;
     let qy = sym(b1 * b1.transpose());
@@ -130,19 +136,20 @@ pub fn h2syn(p: &H2Problem<'_>, opts: &H2Options) -> Result<H2Solution> {
     let at = a.transpose().to_owned();
     let c2t = c2.transpose().to_owned();
     let ys = care(
-        &CareProblem { a: at.as_ref(), b: c2t.as_ref(), q: qy.as_ref(), r: ry.as_ref(), s: Some(sy.as_ref()) },
+        &CareProblem {
+            a: at.as_ref(),
+            b: c2t.as_ref(),
+            q: qy.as_ref(),
+            r: ry.as_ref(),
+            s: Some(sy.as_ref()),
+        },
         &opts.riccati,
     )?;
     let f = -&xs.k; // m2×n
     let l = -ys.k.transpose().to_owned(); // n×p2
     let m2 = parts.m2();
     let p2 = parts.p2();
-    let k0 = Controller {
-        a: a + b2 * &f + &l * c2,
-        b: -&l,
-        c: f,
-        d: Mat::zeros(m2, p2),
-    };
+    let k0 = Controller { a: a + b2 * &f + &l * c2, b: -&l, c: f, d: Mat::zeros(m2, p2) };
     let controller = k0.shift_d22(parts.d22.as_ref())?.into_ss()?;
     let controller = controller
         .with_input_names(p.plant.output_names()[parts.p1()..].to_vec())?
@@ -178,7 +185,8 @@ mod tests {
             mat![[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
         )
         .unwrap();
-        let sol = h2syn(&H2Problem { plant: &p, nmeas: 1, ncon: 1 }, &H2Options::default()).unwrap();
+        let sol =
+            h2syn(&H2Problem { plant: &p, nmeas: 1, ncon: 1 }, &H2Options::default()).unwrap();
         let x = 1.0 + 2f64.sqrt();
         assert!((sol.x2[(0, 0)] - x).abs() < 1e-12);
         assert!((sol.y2[(0, 0)] - x).abs() < 1e-12);
@@ -211,7 +219,8 @@ mod tests {
                 let da = random_mat(&mut rr, k.nstates(), k.nstates()) * eps;
                 let db = random_mat(&mut rr, k.nstates(), p2) * eps;
                 let dc = random_mat(&mut rr, m2, k.nstates()) * eps;
-                let kp = k.rebuild(k.a() + &da, k.b() + &db, k.c() + &dc, k.d().to_owned()).unwrap();
+                let kp =
+                    k.rebuild(k.a() + &da, k.b() + &db, k.c() + &dc, k.d().to_owned()).unwrap();
                 let cl = lft_lower(&plant, &kp, p2, m2).unwrap();
                 if statespace::analysis::is_stable(&cl).unwrap() {
                     let h = statespace::norm::h2norm(&cl).unwrap().norm;
@@ -230,7 +239,8 @@ mod tests {
             mat![[0.5, 1.0], [1.0, 0.0]],
         )
         .unwrap();
-        let e = h2syn(&H2Problem { plant: &p, nmeas: 1, ncon: 1 }, &H2Options::default()).unwrap_err();
+        let e =
+            h2syn(&H2Problem { plant: &p, nmeas: 1, ncon: 1 }, &H2Options::default()).unwrap_err();
         assert!(matches!(e, SynthError::D11NonZero { .. }), "{e}");
     }
 }

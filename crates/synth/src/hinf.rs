@@ -299,7 +299,8 @@ fn riccati_method(
         let controller = k.into_ss()?;
         let closed_loop = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
         let stable = statespace::analysis::is_stable(&closed_loop)?;
-        if stable || backoff >= tol::BACKOFF_STEPS || opts.gamma_range.is_some_and(|(a, b)| a == b) {
+        if stable || backoff >= tol::BACKOFF_STEPS || opts.gamma_range.is_some_and(|(a, b)| a == b)
+        {
             let controller = controller
                 .with_input_names(p.plant.output_names()[parts.p1()..].to_vec())?
                 .with_output_names(p.plant.input_names()[parts.m1()..].to_vec())?;

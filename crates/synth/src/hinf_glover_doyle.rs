@@ -6,8 +6,8 @@
 //!    \qquad
 //!    \tilde R = D_{\bullet 1} D_{\bullet 1}^\top - \begin{bmatrix}\gamma^2 I & 0\\ 0 & 0\end{bmatrix}, $$
 //! `X∞` is the stabilizing solution of the Riccati equation of
-//! $$ H_\infty = \begin{bmatrix} A & 0\\ -C_1^\top C_1 & -A^\top\end{bmatrix}
-//!    - \begin{bmatrix} B\\ -C_1^\top D_{1\bullet}\end{bmatrix} R^{-1}
+//! $$ H_\infty = \begin{bmatrix} A & 0\\ -C_1^\top C_1 & -A^\top\end{bmatrix} -
+//!    \begin{bmatrix} B\\ -C_1^\top D_{1\bullet}\end{bmatrix} R^{-1}
 //!      \begin{bmatrix} D_{1\bullet}^\top C_1 & B^\top\end{bmatrix} $$
 //! and `Y∞` that of the dual `J∞`. A controller with `‖F_l(P, K)‖∞ < γ` exists iff
 //! (i) `γ > max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ])`, (ii) `X∞ ⪰ 0` exists, (iii) `Y∞ ⪰ 0`
@@ -135,8 +135,9 @@ fn sigma_max(m: MatRef<'_, f64>) -> Result<f64> {
     if m.nrows() == 0 || m.ncols() == 0 {
         return Ok(0.0);
     }
-    let s = m.singular_values().map_err(|_| {
-        linalg::LinalgError::NoConvergence { what: "singular values of D11 blocks", iterations: 0 }
+    let s = m.singular_values().map_err(|_| linalg::LinalgError::NoConvergence {
+        what: "singular values of D11 blocks",
+        iterations: 0,
     })?;
     Ok(s.first().copied().unwrap_or(0.0))
 }
@@ -186,7 +187,19 @@ fn hinf_riccati(
     let mut q = c.transpose() * &inner * c;
     symmetrize(&mut q);
     match care_hamiltonian(ax.as_ref(), g.as_ref(), q.as_ref(), opts) {
-        Ok(sol) => Ok(Ok(sol)),
+        Ok(sol) => {
+            // Imaginary-axis eigenvalues of the H∞ Hamiltonian are defective where they
+            // leave the axis, so they are computed off it by O(√ε)|λ|, which the riccati
+            // test (relative to ‖H‖) does not catch: check the closed-loop poles' angle.
+            if let Some(l) =
+                sol.closed_loop_poles.iter().find(|l| -l.re <= tol::HAMILTONIAN_AXIS * l.norm())
+            {
+                return Ok(Err(format!(
+                    "the closed-loop pole {l} of the Riccati solution is on the imaginary axis to working accuracy"
+                )));
+            }
+            Ok(Ok(sol))
+        }
         Err(
             e @ (RiccatiError::ImaginaryAxisEigenvalues { .. }
             | RiccatiError::NoStabilizingSolution { .. }
@@ -198,7 +211,12 @@ fn hinf_riccati(
 
 /// Tests whether `γ` is achievable for the scaled plant `p` (`D22` ignored: it is removed by
 /// the loop shift) and returns the certificate when it is.
-pub(crate) fn test_gamma(p: &Parts, gamma: f64, d11_bound: f64, opts: &CareOptions) -> Result<Test> {
+pub(crate) fn test_gamma(
+    p: &Parts,
+    gamma: f64,
+    d11_bound: f64,
+    opts: &CareOptions,
+) -> Result<Test> {
     let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
     if gamma <= (1.0 + tol::D11_MARGIN) * d11_bound || gamma <= 0.0 {
         return Ok(Test::Infeasible(Infeasibility::D11Bound { bound: d11_bound }));
@@ -211,9 +229,18 @@ pub(crate) fn test_gamma(p: &Parts, gamma: f64, d11_bound: f64, opts: &CareOptio
     for i in 0..m1 {
         r[(i, i)] -= g2;
     }
-    let xs = match hinf_riccati(p.a.as_ref(), bb.as_ref(), p.c1.as_ref(), d1dot.as_ref(), r.as_ref(), opts)? {
+    let xs = match hinf_riccati(
+        p.a.as_ref(),
+        bb.as_ref(),
+        p.c1.as_ref(),
+        d1dot.as_ref(),
+        r.as_ref(),
+        opts,
+    )? {
         Ok(s) => s,
-        Err(detail) => return Ok(Test::Infeasible(Infeasibility::XNoStabilizingSolution { detail })),
+        Err(detail) => {
+            return Ok(Test::Infeasible(Infeasibility::XNoStabilizingSolution { detail }));
+        }
     };
     // Y∞ by duality: Aᵀ, C = [C1; C2] for B, B1ᵀ for C, D•1ᵀ for D.
     let ddot1 = vcat(p.d11.as_ref(), p.d21.as_ref());
@@ -231,7 +258,9 @@ pub(crate) fn test_gamma(p: &Parts, gamma: f64, d11_bound: f64, opts: &CareOptio
         opts,
     )? {
         Ok(s) => s,
-        Err(detail) => return Ok(Test::Infeasible(Infeasibility::YNoStabilizingSolution { detail })),
+        Err(detail) => {
+            return Ok(Test::Infeasible(Infeasibility::YNoStabilizingSolution { detail }));
+        }
     };
     let (x, y) = (xs.x, ys.x);
     let fa = frob(p.a.as_ref());

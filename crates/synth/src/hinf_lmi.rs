@@ -69,7 +69,15 @@ impl SdpResult {
 
 impl Sdp {
     fn new(nvars: usize) -> Sdp {
-        Sdp { nvars, rows: 0, ti: Vec::new(), tj: Vec::new(), tv: Vec::new(), b: Vec::new(), cones: Vec::new() }
+        Sdp {
+            nvars,
+            rows: 0,
+            ti: Vec::new(),
+            tj: Vec::new(),
+            tv: Vec::new(),
+            b: Vec::new(),
+            cones: Vec::new(),
+        }
     }
 
     /// `f0 + Σ z_k F_k ⪰ 0`; `terms` are `(k, F_k)`, all `d×d` symmetric.
@@ -121,7 +129,13 @@ impl Sdp {
 
     fn solve(&self, q: &[f64]) -> Result<SdpResult> {
         let p = CscMatrix::<f64>::zeros((self.nvars, self.nvars));
-        let a = CscMatrix::new_from_triplets(self.rows, self.nvars, self.ti.clone(), self.tj.clone(), self.tv.clone());
+        let a = CscMatrix::new_from_triplets(
+            self.rows,
+            self.nvars,
+            self.ti.clone(),
+            self.tj.clone(),
+            self.tv.clone(),
+        );
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .tol_gap_abs(tol::LMI_SOLVER_TOL)
@@ -144,7 +158,10 @@ fn null_space(m: MatRef<'_, f64>) -> Result<Mat<f64>> {
         return Ok(Mat::identity(c, c));
     }
     let s = m.svd().map_err(|_| {
-        SynthError::Linalg(linalg::LinalgError::NoConvergence { what: "SVD (LMI null space)", iterations: 0 })
+        SynthError::Linalg(linalg::LinalgError::NoConvergence {
+            what: "SVD (LMI null space)",
+            iterations: 0,
+        })
     })?;
     let sv = s.S().column_vector();
     let smax = if r.min(c) > 0 { sv[0] } else { 0.0 };
@@ -178,13 +195,7 @@ fn project(m: &Mat<f64>, nb: MatRef<'_, f64>, k: usize) -> Mat<f64> {
     let (rn, cn) = (nb.nrows(), nb.ncols());
     let t = Mat::from_fn(rn + k, cn + k, |i, j| match (i < rn, j < cn) {
         (true, true) => nb[(i, j)],
-        (false, false) => {
-            if i - rn == j - cn {
-                1.0
-            } else {
-                0.0
-            }
-        }
+        (false, false) if i - rn == j - cn => 1.0,
         _ => 0.0,
     });
     t.transpose() * m * &t
@@ -207,7 +218,14 @@ impl GaLmis<'_> {
 
     /// Adds `−Tᵀ M(R, γ) T − t I ⪰ 0` etc. `gamma`: `Some(γ)` fixes it, `None` makes it
     /// the variable `2·nsym`. `t_var`: index of the strictness variable, if any.
-    fn build(&self, sdp: &mut Sdp, gamma: Option<f64>, t_var: Option<usize>, margin: f64, bound: f64) {
+    fn build(
+        &self,
+        sdp: &mut Sdp,
+        gamma: Option<f64>,
+        t_var: Option<usize>,
+        margin: f64,
+        bound: f64,
+    ) {
         let p = self.p;
         let (n, m1, p1) = (p.n(), p.m1(), p.p1());
         let ns = self.nsym();
@@ -348,7 +366,13 @@ impl GaLmis<'_> {
 
 /// A natural size for `R` and `S` bounds: `LMI_BOUND` times the data's magnitude.
 fn bound_of(p: &Parts) -> f64 {
-    let s = frob(p.a.as_ref()) + frob(p.b1.as_ref()) + frob(p.b2.as_ref()) + frob(p.c1.as_ref()) + frob(p.c2.as_ref()) + frob(p.d11.as_ref()) + 1.0;
+    let s = frob(p.a.as_ref())
+        + frob(p.b1.as_ref())
+        + frob(p.b2.as_ref())
+        + frob(p.c1.as_ref())
+        + frob(p.c2.as_ref())
+        + frob(p.d11.as_ref())
+        + 1.0;
     tol::LMI_BOUND * s
 }
 
@@ -379,7 +403,9 @@ pub(crate) fn lmi_method(
             q[2 * nsym] = 1.0;
             let res = sdp.solve(&q)?;
             if !res.ok() {
-                return Err(SynthError::LmiSolver { detail: format!("γ minimisation: {:?}", res.status) });
+                return Err(SynthError::LmiSolver {
+                    detail: format!("γ minimisation: {:?}", res.status),
+                });
             }
             let gmin = res.z[2 * nsym].max(0.0);
             let (lo, hi) = gamma_range.unwrap_or((0.0, f64::INFINITY));
@@ -414,14 +440,22 @@ pub(crate) fn lmi_method(
                 let xy = &x_inf * &y_inf;
                 let rho_xy = xy
                     .eigenvalues()
-                    .map_err(|_| SynthError::Linalg(linalg::LinalgError::NoConvergence { what: "eigenvalues of X∞Y∞", iterations: 0 }))?
+                    .map_err(|_| {
+                        SynthError::Linalg(linalg::LinalgError::NoConvergence {
+                            what: "eigenvalues of X∞Y∞",
+                            iterations: 0,
+                        })
+                    })?
                     .iter()
                     .fold(0.0f64, |a, l| a.max(l.norm()));
                 let ratio = |m: &Mat<f64>| -> f64 {
-                    m.singular_values().ok().and_then(|s| match (s.first(), s.last()) {
-                        (Some(&a), Some(&b)) if a > 0.0 => Some(b / a),
-                        _ => None,
-                    }).unwrap_or(0.0)
+                    m.singular_values()
+                        .ok()
+                        .and_then(|s| match (s.first(), s.last()) {
+                            (Some(&a), Some(&b)) if a > 0.0 => Some(b / a),
+                            _ => None,
+                        })
+                        .unwrap_or(0.0)
                 };
                 let rcond = [
                     if m2 > 0 { ratio(&p.d12) } else { 1.0 },
@@ -440,14 +474,21 @@ pub(crate) fn lmi_method(
                     rho_xy,
                     history,
                     rcond,
-                    rcond_coupling: linalg::cond::rcond1((&r * &s - Mat::<f64>::identity(n, n)).as_ref())?,
+                    rcond_coupling: linalg::cond::rcond1(
+                        (&r * &s - Mat::<f64>::identity(n, n)).as_ref(),
+                    )?,
                     method: HinfMethod::Lmi,
                 });
             }
             Err(why) => {
                 history.push(GammaStep { gamma, infeasibility: Some(why.clone()) });
-                if matches!(gamma_range, Some((lo, hi)) if lo == hi) || attempt == tol::BACKOFF_STEPS {
-                    return Err(SynthError::InfeasibleAtUpperBound { gamma, reason: why.to_string() });
+                if matches!(gamma_range, Some((lo, hi)) if lo == hi)
+                    || attempt == tol::BACKOFF_STEPS
+                {
+                    return Err(SynthError::InfeasibleAtUpperBound {
+                        gamma,
+                        reason: why.to_string(),
+                    });
                 }
                 gamma *= 1.0 + tol::BACKOFF_FACTOR * rel_tol * (1u64 << attempt) as f64;
             }
@@ -475,7 +516,13 @@ fn controller_at(
     q[t] = -1.0;
     let res = sdp.solve(&q)?;
     if !res.ok() || res.z[t] <= 0.0 {
-        return Ok(Err(Infeasibility::Lmi { detail: format!("{:?}, strictness {:e}", res.status, res.z.get(t).copied().unwrap_or(f64::NAN)) }));
+        return Ok(Err(Infeasibility::Lmi {
+            detail: format!(
+                "{:?}, strictness {:e}",
+                res.status,
+                res.z.get(t).copied().unwrap_or(f64::NAN)
+            ),
+        }));
     }
     // The most strictly feasible (R, S) tend to be huge; at half that strictness take the
     // smallest trace(R) + trace(S), which keeps X_cl (and the controller) well scaled.
@@ -510,11 +557,11 @@ fn controller_at(
     let c0 = Mat::from_fn(p1, nc, |i, j| if j < n { p.c1[(i, j)] } else { 0.0 });
     let bt = Mat::from_fn(nc, n + m2, |i, j| match (i < n, j < n) {
         (true, false) => p.b2[(i, j - n)],
-        (false, true) => if i - n == j { 1.0 } else { 0.0 },
+        (false, true) if i - n == j => 1.0,
         _ => 0.0,
     });
     let ct = Mat::from_fn(n + p2, nc, |i, j| match (i < n, j < n) {
-        (true, false) => if i == j - n { 1.0 } else { 0.0 },
+        (true, false) if i == j - n => 1.0,
         (false, true) => p.c2[(i - n, j)],
         _ => 0.0,
     });
@@ -548,8 +595,24 @@ fn controller_at(
         psi[(nc + m1 + i, nc + m1 + i)] = -gamma;
     }
     let qm = bt.transpose() * &xcl;
-    let qfull = Mat::from_fn(n + m2, dim, |i, j| if j < nc { qm[(i, j)] } else if j >= nc + m1 { d12t[(j - nc - m1, i)] } else { 0.0 });
-    let pfull = Mat::from_fn(n + p2, dim, |i, j| if j < nc { ct[(i, j)] } else if j < nc + m1 { d21t[(i, j - nc)] } else { 0.0 });
+    let qfull = Mat::from_fn(n + m2, dim, |i, j| {
+        if j < nc {
+            qm[(i, j)]
+        } else if j >= nc + m1 {
+            d12t[(j - nc - m1, i)]
+        } else {
+            0.0
+        }
+    });
+    let pfull = Mat::from_fn(n + p2, dim, |i, j| {
+        if j < nc {
+            ct[(i, j)]
+        } else if j < nc + m1 {
+            d21t[(i, j - nc)]
+        } else {
+            0.0
+        }
+    });
     let (rows, cols) = (n + m2, n + p2);
     let nth = rows * cols;
     // Variables: Θ (column-major), t, s (norm bound of Θ).
@@ -624,10 +687,16 @@ mod tests {
             let p = plant(seed, 3, 1.0);
             let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
             let ric = hinfsyn(&prob, &HinfOptions::default()).unwrap();
-            let lmi = hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() })
-                .unwrap_or_else(|e| panic!("seed {seed}: {e} (Riccati γ = {})", ric.gamma));
+            let lmi =
+                hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() })
+                    .unwrap_or_else(|e| panic!("seed {seed}: {e} (Riccati γ = {})", ric.gamma));
             assert_eq!(lmi.method, HinfMethod::Lmi);
-            assert!((lmi.gamma - ric.gamma).abs() <= 1e-2 * ric.gamma, "seed {seed}: LMI {} vs Riccati {}", lmi.gamma, ric.gamma);
+            assert!(
+                (lmi.gamma - ric.gamma).abs() <= 1e-2 * ric.gamma,
+                "seed {seed}: LMI {} vs Riccati {}",
+                lmi.gamma,
+                ric.gamma
+            );
             assert!(is_stable(&lmi.closed_loop).unwrap());
             let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
             assert!(h <= lmi.gamma * (1.0 + 1e-6), "seed {seed}: ‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
@@ -642,7 +711,9 @@ mod tests {
         let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
         let e = hinfsyn(&prob, &HinfOptions::default()).unwrap_err();
         assert!(matches!(e, SynthError::D12RankDeficient { .. }), "{e}");
-        let lmi = hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() }).unwrap();
+        let lmi =
+            hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() })
+                .unwrap();
         assert!(is_stable(&lmi.closed_loop).unwrap());
         let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
         assert!(h <= lmi.gamma * (1.0 + 1e-6), "‖F_l‖∞ = {h} > γ = {}", lmi.gamma);

@@ -230,14 +230,25 @@ mod tests {
         assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
         for i in 0..a.nrows() {
             for j in 0..a.ncols() {
-                assert!((a[(i, j)] - b[(i, j)]).norm() <= tol * (1.0 + b[(i, j)].norm()), "({i},{j}): {} vs {}", a[(i, j)], b[(i, j)]);
+                assert!(
+                    (a[(i, j)] - b[(i, j)]).norm() <= tol * (1.0 + b[(i, j)].norm()),
+                    "({i},{j}): {} vs {}",
+                    a[(i, j)],
+                    b[(i, j)]
+                );
             }
         }
     }
 
     fn rand_ss(seed: u64, n: usize, p: usize, m: usize) -> Ss {
         let mut r = rng(seed);
-        Ss::new(random_stable(&mut r, n), random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m)).unwrap()
+        Ss::new(
+            random_stable(&mut r, n),
+            random_mat(&mut r, n, m),
+            random_mat(&mut r, p, n),
+            random_mat(&mut r, p, m),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -275,8 +286,16 @@ mod tests {
         let to = evalfr(&ls.to, s).unwrap();
         let si = evalfr(&ls.si, s).unwrap();
         let ti = evalfr(&ls.ti, s).unwrap();
-        close(&(&so + &to), &Mat::<c64>::from_fn(2, 2, |i, j| c64::new(if i == j { 1.0 } else { 0.0 }, 0.0)), 1e-10);
-        close(&(&si + &ti), &Mat::<c64>::from_fn(3, 3, |i, j| c64::new(if i == j { 1.0 } else { 0.0 }, 0.0)), 1e-10);
+        close(
+            &(&so + &to),
+            &Mat::<c64>::from_fn(2, 2, |i, j| c64::new(if i == j { 1.0 } else { 0.0 }, 0.0)),
+            1e-10,
+        );
+        close(
+            &(&si + &ti),
+            &Mat::<c64>::from_fn(3, 3, |i, j| c64::new(if i == j { 1.0 } else { 0.0 }, 0.0)),
+            1e-10,
+        );
         let gp = evalfr(&g, s).unwrap();
         let kk = evalfr(&k, s).unwrap();
         close(&evalfr(&ls.ps, s).unwrap(), &(&gp * &si), 1e-10);
@@ -288,7 +307,10 @@ mod tests {
     fn argument_errors() {
         let g = rand_ss(1, 2, 2, 1);
         let w = rand_ss(2, 1, 1, 1);
-        assert!(matches!(augw(&g, Some(&w), None, None), Err(SynthError::InvalidArgument { what: "w1", .. })));
+        assert!(matches!(
+            augw(&g, Some(&w), None, None),
+            Err(SynthError::InvalidArgument { what: "w1", .. })
+        ));
         assert!(matches!(augw(&g, None, None, None), Err(SynthError::InvalidArgument { .. })));
         assert!(matches!(loopsens(&g, &w), Err(SynthError::InvalidArgument { what: "k", .. })));
     }

@@ -72,13 +72,8 @@ impl Parts {
 pub(crate) fn partition(p: &SynthProblem<'_>) -> Result<Parts> {
     let plant = p.plant;
     let (outputs, inputs) = (plant.noutputs(), plant.ninputs());
-    let err = |detail| SynthError::Partition {
-        outputs,
-        inputs,
-        nmeas: p.nmeas,
-        ncon: p.ncon,
-        detail,
-    };
+    let err =
+        |detail| SynthError::Partition { outputs, inputs, nmeas: p.nmeas, ncon: p.ncon, detail };
     if p.nmeas == 0 || p.ncon == 0 {
         return Err(err("nmeas and ncon must be at least 1"));
     }
@@ -228,11 +223,21 @@ pub(crate) fn normalize(p: &Parts) -> Result<Normalized> {
     }
     // z̃ = U'ᵀ z with U' = [U(:, m2..p1), U(:, 0..m2)].
     let u12 = s12.U();
-    let uz = Mat::from_fn(p1, p1, |i, j| if j < p1 - m2 { u12[(i, m2 + j)] } else { u12[(i, j - (p1 - m2))] });
+    let uz =
+        Mat::from_fn(
+            p1,
+            p1,
+            |i, j| if j < p1 - m2 { u12[(i, m2 + j)] } else { u12[(i, j - (p1 - m2))] },
+        );
     let tu = Mat::from_fn(m2, m2, |i, j| s12.V()[(i, j)] / sv12[j]);
     // w = V' w̃ with V' = [V(:, p2..m1), V(:, 0..p2)].
     let v21 = s21.V();
-    let vw = Mat::from_fn(m1, m1, |i, j| if j < m1 - p2 { v21[(i, p2 + j)] } else { v21[(i, j - (m1 - p2))] });
+    let vw =
+        Mat::from_fn(
+            m1,
+            m1,
+            |i, j| if j < m1 - p2 { v21[(i, p2 + j)] } else { v21[(i, j - (m1 - p2))] },
+        );
     let ty = Mat::from_fn(p2, p2, |i, j| s21.U()[(j, i)] / sv21[i]);
     let mut d12 = Mat::<f64>::zeros(p1, m2);
     for i in 0..m2 {
@@ -385,7 +390,9 @@ mod tests {
         let g = Ss::new(a, b, c, d).unwrap();
         let parts = partition(&SynthProblem { plant: &g, nmeas: 1, ncon: 1 }).unwrap();
         let e = check_stabilizable_detectable(&parts).unwrap_err();
-        assert!(matches!(e, SynthError::NotStabilizable { ref modes } if (modes[0].re - 1.0).abs() < 1e-12));
+        assert!(
+            matches!(e, SynthError::NotStabilizable { ref modes } if (modes[0].re - 1.0).abs() < 1e-12)
+        );
         // Unstable mode at +1 invisible to y.
         let a = mat![[1.0, 0.0], [0.0, -1.0]];
         let b = mat![[1.0, 1.0], [1.0, 1.0]];

@@ -128,3 +128,12 @@ pub const MUSYN_REDUCE_MARGIN: f64 = 2e-2;
 /// strictly feasible pair is typically huge and gives an ill-conditioned closed-loop
 /// Lyapunov matrix, the smallest-trace pair at zero margin a singular one.
 pub const LMI_MARGIN_FRACTION: f64 = 0.5;
+
+/// Imaginary-axis test of the H∞ Riccati solutions: `γ` is infeasible when a closed-loop pole
+/// `λ` of `A + GX∞` (or of the `Y∞` equation) has `−Re λ ≤ HAMILTONIAN_AXIS · |λ|`. Where the
+/// Hamiltonian's eigenvalues leave the imaginary axis as `γ` grows they form defective pairs,
+/// computed off the axis by `O(√ε)·|λ|` (≈ 10⁻⁸), which the riccati test relative to `‖H‖₁`
+/// accepts, returning a "stabilizing" `X∞` that is not. The test is relative to `|λ|`, not to
+/// `‖H‖`, so slow but well-damped poles (a weight's pole at −10⁻³ next to `‖H‖ ~ 10⁶`) pass;
+/// it only rejects `γ` within about `HAMILTONIAN_AXIS²` (relative) of an axis crossing.
+pub const HAMILTONIAN_AXIS: f64 = 1e-7;

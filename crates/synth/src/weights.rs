@@ -86,7 +86,9 @@ pub fn makeweight_at(dc: f64, freq: f64, mag: f64, hf: f64, order: usize) -> Res
     // Per pole: numerator α s − a β e^{jθ}, denominator s − a e^{jθ}, α = hf^{1/N}, β = dc^{1/N}.
     let alpha = hf.powf(1.0 / nn);
     let beta = dc.powf(1.0 / nn);
-    let theta = |k: usize| std::f64::consts::FRAC_PI_2 + (2 * k - 1) as f64 * std::f64::consts::PI / (2.0 * nn);
+    let theta = |k: usize| {
+        std::f64::consts::FRAC_PI_2 + (2 * k - 1) as f64 * std::f64::consts::PI / (2.0 * nn)
+    };
     let mut sections: Vec<Ss> = Vec::new();
     for k in 1..=order / 2 {
         let c = theta(k).cos();
@@ -141,9 +143,12 @@ mod tests {
     #[test]
     fn constraints_hold_for_every_order() {
         for order in 1..=6 {
-            for &(dc, freq, mag, hf) in
-                &[(100.0, 10.0, 1.0, 0.1), (0.01, 3.0, 1.0, 50.0), (0.0, 1.0, 0.5, 2.0), (4.0, 2.0, 1.0, 0.0)]
-            {
+            for &(dc, freq, mag, hf) in &[
+                (100.0, 10.0, 1.0, 0.1),
+                (0.01, 3.0, 1.0, 50.0),
+                (0.0, 1.0, 0.5, 2.0),
+                (4.0, 2.0, 1.0, 0.0),
+            ] {
                 let w = makeweight_at(dc, freq, mag, hf, order).unwrap();
                 assert_eq!(w.nstates(), order);
                 let dcg = statespace::analysis::dcgain(&w).unwrap()[(0, 0)];
@@ -157,8 +162,15 @@ mod tests {
                 let increasing = hf > dc;
                 for pair in g.windows(2) {
                     let slack = 1e-9 * pair[0].max(pair[1]) + 1e-12 * dc.max(hf);
-                    let ok = if increasing { pair[1] >= pair[0] - slack } else { pair[1] <= pair[0] + slack };
-                    assert!(ok, "order {order} ({dc}, {freq}, {mag}, {hf}): not monotonic: {pair:?}");
+                    let ok = if increasing {
+                        pair[1] >= pair[0] - slack
+                    } else {
+                        pair[1] <= pair[0] + slack
+                    };
+                    assert!(
+                        ok,
+                        "order {order} ({dc}, {freq}, {mag}, {hf}): not monotonic: {pair:?}"
+                    );
                 }
             }
         }

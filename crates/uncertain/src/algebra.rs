@@ -214,19 +214,19 @@ impl Uss {
         let d11 = d.submatrix(0, 0, c, r);
         let d12 = d.submatrix(0, r, c, m);
         let d21 = d.submatrix(c, 0, p, r);
-        let b2di = &b2 * &di;
-        let d12di = &d12 * &di;
-        let na = &a - &b2di * &c2;
+        let b2di = b2 * &di;
+        let d12di = d12 * &di;
+        let na = a - &b2di * c2;
         let mut nb = Mat::<f64>::zeros(n, r + p);
-        nb.as_mut().subcols_mut(0, r).copy_from(&b1 - &b2di * &d21);
+        nb.as_mut().subcols_mut(0, r).copy_from(b1 - &b2di * d21);
         nb.as_mut().subcols_mut(r, p).copy_from(&b2di);
         let mut nc = Mat::<f64>::zeros(c + m, n);
-        nc.as_mut().subrows_mut(0, c).copy_from(&c1 - &d12di * &c2);
-        nc.as_mut().subrows_mut(c, m).copy_from(-(&di * &c2));
+        nc.as_mut().subrows_mut(0, c).copy_from(c1 - &d12di * c2);
+        nc.as_mut().subrows_mut(c, m).copy_from(-(&di * c2));
         let mut nd = Mat::<f64>::zeros(c + m, r + p);
-        nd.as_mut().submatrix_mut(0, 0, c, r).copy_from(&d11 - &d12di * &d21);
+        nd.as_mut().submatrix_mut(0, 0, c, r).copy_from(d11 - &d12di * d21);
         nd.as_mut().submatrix_mut(0, r, c, p).copy_from(&d12di);
-        nd.as_mut().submatrix_mut(c, 0, m, r).copy_from(-(&di * &d21));
+        nd.as_mut().submatrix_mut(c, 0, m, r).copy_from(-(&di * d21));
         nd.as_mut().submatrix_mut(c, r, m, p).copy_from(&di);
         let inv_m = Ss::with_time(na, nb, nc, nd, mm.time())?;
         let in_names: Vec<String> =
@@ -425,11 +425,11 @@ pub fn uvconcat(parts: &[&Uss]) -> Result<Uss> {
 }
 
 /// Connects named uncertain blocks and summing junctions (MATLAB `connect` on `uss`
-/// blocks), by [`statespace::connect`] on the LFT matrices with their Δ channels exposed
+/// blocks), by [`statespace::connect()`] on the LFT matrices with their Δ channels exposed
 /// under private unique names; the atoms of all blocks are then merged.
 ///
 /// # Errors
-/// As [`statespace::connect`] (undriven or doubly driven signals, ill-posed loops) and
+/// As [`statespace::connect()`] (undriven or doubly driven signals, ill-posed loops) and
 /// [`UncertainError::AtomConflict`].
 pub fn uconnect(blocks: &[Uss], sums: &[Sum], inputs: &[&str], outputs: &[&str]) -> Result<Uss> {
     let mut ms = Vec::with_capacity(blocks.len());
@@ -503,9 +503,36 @@ mod tests {
         assert!(matches!(a.plus(&b), Err(UncertainError::AtomConflict { .. })));
         let c = Uss::constant(mat![[1.0, 2.0]]);
         assert!(matches!(a.plus(&c), Err(UncertainError::Dimension { .. })));
-        assert!(matches!(a.times(&Uss::constant(mat![[1.0, 2.0]])), Ok(_)));
+        assert!(a.times(&Uss::constant(mat![[1.0, 2.0]])).is_ok());
         assert!(matches!(
             Uss::constant(mat![[1.0, 2.0]]).times(&a),
+            Err(UncertainError::Dimension { .. })
+        ));
+    }
+
+    #[test]
+    fn wrong_sizes_are_errors_with_sizes() {
+        let a = ureal("a", 1.0, Range::PlusMinus(0.5)).unwrap();
+        let m12 = Uss::constant(mat![[1.0, 2.0]]);
+        let e = feedback(&a, &m12, FeedbackSign::Negative).unwrap_err();
+        assert!(e.to_string().contains("1×2"), "{e}");
+        assert!(matches!(star(&a, &a, 2, 0), Err(UncertainError::Dimension { .. })));
+        assert!(matches!(lft_lower(&a, &m12, 1, 1), Err(UncertainError::Dimension { .. })));
+        assert!(matches!(m12.inverse(), Err(UncertainError::Dimension { .. })));
+        assert!(matches!(Uss::from(0.0).inverse(), Err(UncertainError::Ss(_))));
+        assert!(matches!(a.scale(f64::NAN), Err(UncertainError::InvalidArgument(_))));
+        assert!(uappend(&[]).is_err() && uhconcat(&[]).is_err() && uvconcat(&[]).is_err());
+        assert!(matches!(
+            uhconcat(&[
+                &a,
+                &m12.times(&Uss::constant(mat![[1.0], [1.0]])).unwrap(),
+                &Uss::constant(mat![[1.0], [1.0]])
+            ]),
+            Err(UncertainError::Dimension { .. })
+        ));
+        assert!(matches!(uvconcat(&[&a, &m12]), Err(UncertainError::Dimension { .. })));
+        assert!(matches!(
+            a.clone().with_input_names(["x", "y"]),
             Err(UncertainError::Dimension { .. })
         ));
     }
@@ -535,5 +562,55 @@ mod tests {
         let t = uconnect(&[ab, bb], &[Sum::parse("e = r - f").unwrap()], &["r"], &["y"]).unwrap();
         let x = crate::usubs(&t, &vals).unwrap();
         assert!((dc(&x) - 1.2 / (1.0 + 1.2 * -2.1)).abs() < 1e-12);
+    }
+    fn random_ss(seed: u64, n: usize) -> Ss {
+        let mut rng = testkit::strategies::rng(seed);
+        let a = testkit::strategies::random_stable(&mut rng, n);
+        let b = testkit::strategies::random_mat(&mut rng, n, 1);
+        let c = testkit::strategies::random_mat(&mut rng, 1, n);
+        let d = testkit::strategies::random_mat(&mut rng, 1, 1);
+        Ss::new(a, b, c, d).unwrap()
+    }
+
+    fn at(g: &Ss, w: f64) -> c64 {
+        evalfr(g, c64::new(0.0, w)).unwrap()[(0, 0)]
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(40))]
+        /// Substituting after the algebra equals doing the algebra on the substituted parts:
+        /// ((k·G1 + G2) · inv(1 + a) ) in feedback with a·G1, by frequency response.
+        #[test]
+        fn algebra_commutes_with_substitution(
+            seed in testkit::strategies::seed(), da in -1.0f64..1.0, dk in -1.0f64..1.0,
+            w in 0.01f64..20.0,
+        ) {
+            let (g1, g2) = (random_ss(seed, 2), random_ss(seed ^ 0x5a5a, 3));
+            let a = ureal("a", 1.0, Range::Interval(0.5, 3.0)).unwrap();
+            let k = ureal("k", -0.7, Range::Percent(30.0)).unwrap();
+            let (u1, u2) = (Uss::certain(g1.clone()), Uss::certain(g2.clone()));
+            let fwd = k.times(&u1).unwrap().plus(&u2).unwrap()
+                .times(&Uss::from(1.0).plus(&a).unwrap().inverse().unwrap()).unwrap();
+            let back = a.times(&u1).unwrap();
+            let Ok(cl) = feedback(&fwd, &back, FeedbackSign::Negative) else {
+                return Ok(()); // ill posed at the nominal values: nothing to compare
+            };
+            let vals = [("a", crate::AtomValue::Normalized(da)), ("k", crate::AtomValue::Normalized(dk))];
+            let Ok(sub) = crate::usubs(&cl, &vals) else { return Ok(()) };
+            let sub = sub.to_ss().unwrap();
+            let (va, vk) = (
+                a.atoms()[0].atom.value_at(da).unwrap(),
+                k.atoms()[0].atom.value_at(dk).unwrap(),
+            );
+            let s = c64::new(0.0, w);
+            let (h1, h2) = (at(&g1, w), at(&g2, w));
+            let f = (h1 * vk + h2) / (1.0 + va);
+            let expect = f / (c64::new(1.0, 0.0) + f * (h1 * va));
+            let got = at(&sub, s.im);
+            proptest::prop_assert!((got - expect).norm() <= 1e-8 * (1.0 + expect.norm()),
+                "{got:?} vs {expect:?}");
+            proptest::prop_assert_eq!(cl.atoms().len(), 2);
+            proptest::prop_assert_eq!(cl.atom("a").unwrap().reps, 2);
+        }
     }
 }

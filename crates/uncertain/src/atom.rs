@@ -12,7 +12,7 @@
 //!   For an `Interval` that is not centred on the nominal value an affine map cannot send δ = 0
 //!   to the nominal *and* ±1 to the ends, so the map is the bilinear (Möbius) one
 //!   $$ p(\delta) = p_0 + \frac{a\,\delta}{1 - b\,\delta},\quad
-//!      a = \frac{2ul}{u+l},\ b = \frac{u-l}{u+l},\ u = hi - p_0,\ l = p_0 - lo, $$
+//!   a = \frac{2ul}{u+l},\ b = \frac{u-l}{u+l},\ u = hi - p_0,\ l = p_0 - lo, $$
 //!   which is still an LFT (`M = [[b, 1], [a, p₀]]`), monotone on [−1, 1] (|b| < 1), and has
 //!   p(0) = p₀, p(±1) = hi / lo (MATLAB `ureal` makes the same choice). It reduces to the
 //!   affine map when u = l.
@@ -72,7 +72,7 @@ pub enum AtomKind {
         /// H∞ bound.
         bound: f64,
         /// Optional rows×rows output weight.
-        weight: Option<Ss>,
+        weight: Option<Box<Ss>>,
     },
 }
 
@@ -175,9 +175,9 @@ impl Atom {
             None => None,
             Some(w) if w.ninputs() == 1 && w.noutputs() == 1 && rows > 1 => {
                 let copies: Vec<&Ss> = std::iter::repeat_n(w, rows).collect();
-                Some(statespace::interconnect::append(&copies)?)
+                Some(Box::new(statespace::interconnect::append(&copies)?))
             }
-            Some(w) if w.ninputs() == rows && w.noutputs() == rows => Some(w.clone()),
+            Some(w) if w.ninputs() == rows && w.noutputs() == rows => Some(Box::new(w.clone())),
             Some(w) => {
                 return Err(bad(
                     name,

@@ -80,7 +80,7 @@ pub enum AtomValue {
     Real(f64),
     /// Dynamics in the atom's own units for an ultidyn: Δ(s), rows×cols, in the set when
     /// ‖Δ‖∞ ≤ bound.
-    Dynamics(Ss),
+    Dynamics(Box<Ss>),
 }
 
 fn bad_value(name: &str, problem: impl Into<String>) -> UncertainError {
@@ -100,11 +100,8 @@ fn delta_block(o: &Occurrence, v: &AtomValue, time: Time) -> Result<Ss> {
     };
     match (o.atom.kind(), v) {
         (_, AtomValue::Nominal) => Ok(Ss::gain(Mat::zeros(o.delta_rows(), o.delta_cols()))),
-        (AtomKind::Dynamics { .. }, AtomValue::Dynamics(sys)) => {
-            let (rows, cols, bound) = match o.atom.kind() {
-                AtomKind::Dynamics { rows, cols, bound, .. } => (*rows, *cols, *bound),
-                _ => unreachable!("matched as dynamics above"),
-            };
+        (AtomKind::Dynamics { rows, cols, bound, .. }, AtomValue::Dynamics(sys)) => {
+            let (rows, cols, bound) = (*rows, *cols, *bound);
             if sys.noutputs() != rows || sys.ninputs() != cols {
                 return Err(bad_value(
                     name,
@@ -265,7 +262,7 @@ fn sample_atom(atom: &Atom, time: Time, rng: &mut SplitMix64) -> AtomValue {
             let f = nmat.norm_l2();
             let rho = rng.uniform();
             let scale = if f > 0.0 { bound * rho / f } else { 0.0 };
-            nmat = nmat * faer::Scale(scale);
+            nmat *= faer::Scale(scale);
             let allpass = !time.is_discrete() && rng.uniform() < 0.5;
             if allpass {
                 let spread = USAMPLE_CORNER_SPREAD.ln();
@@ -276,11 +273,11 @@ fn sample_atom(atom: &Atom, time: Time, rng: &mut SplitMix64) -> AtomValue {
                 let cc = Mat::from_fn(r, r, |i, j| if i == j { 2.0 * alpha } else { 0.0 });
                 let d = -nmat;
                 match Ss::with_time(a, b, cc, d, time) {
-                    Ok(s) => AtomValue::Dynamics(s),
+                    Ok(s) => AtomValue::Dynamics(Box::new(s)),
                     Err(_) => AtomValue::Nominal,
                 }
             } else {
-                AtomValue::Dynamics(Ss::gain(nmat))
+                AtomValue::Dynamics(Box::new(Ss::gain(nmat)))
             }
         }
     }
@@ -333,10 +330,35 @@ mod tests {
         let e = usubs(&a, &[("b", AtomValue::Nominal)]).unwrap_err();
         assert!(e.to_string().contains("`b`") && e.to_string().contains("a"));
         assert!(usubs(&a, &[("a", AtomValue::Real(f64::NAN))]).is_err());
-        assert!(usubs(&a, &[("a", AtomValue::Dynamics(Ss::gain(mat![[1.0]])))]).is_err());
+        assert!(usubs(&a, &[("a", AtomValue::Dynamics(Box::new(Ss::gain(mat![[1.0]]))))]).is_err());
         let d = ultidyn("D", 2, 1, 1.0).unwrap();
-        assert!(usubs(&d, &[("D", AtomValue::Dynamics(Ss::gain(mat![[1.0]])))]).is_err());
+        assert!(usubs(&d, &[("D", AtomValue::Dynamics(Box::new(Ss::gain(mat![[1.0]]))))]).is_err());
         assert!(usubs(&d, &[("D", AtomValue::Real(0.1))]).is_err());
+    }
+
+    #[test]
+    fn weighted_dynamics_substitute_through_the_weight() {
+        // W(s) = 1/(s + 2), bound 0.5: substituting Δ = 0.4 gives 0.4·W (own units), and the
+        // nominal is 0.
+        let w = Ss::new(mat![[-2.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]]).unwrap();
+        let d = crate::ultidyn_weighted("D", 1, 1, 0.5, &w).unwrap();
+        assert_eq!(d.nstates(), 1);
+        let s = usubs(&d, &[("D", AtomValue::Dynamics(Box::new(Ss::gain(mat![[0.4]]))))])
+            .unwrap()
+            .to_ss()
+            .unwrap();
+        let g = statespace::freq::evalfr(&s, faer::c64::new(0.0, 1.0)).unwrap()[(0, 0)];
+        let expect = faer::c64::new(0.4, 0.0) / faer::c64::new(2.0, 1.0);
+        assert!((g - expect).norm() < 1e-14);
+        let n = d.nominal().unwrap();
+        assert!(
+            statespace::freq::evalfr(&n, faer::c64::new(0.0, 1.0)).unwrap()[(0, 0)].norm() < 1e-15
+        );
+        // A 2×1 block with a SISO weight replicates it per row.
+        let d2 = crate::ultidyn_weighted("E", 2, 1, 1.0, &w).unwrap();
+        assert_eq!((d2.nstates(), d2.noutputs(), d2.ninputs()), (2, 2, 1));
+        // minreal keeps the map (the weight states are minimal here).
+        assert_eq!(d2.minreal(0.0).unwrap().nstates(), 2);
     }
 
     #[test]

@@ -45,7 +45,7 @@ use statespace::freq::{evalfr, frequency_grid};
 use statespace::interconnect::{append, hconcat, scale, select, vconcat};
 use statespace::{Ss, Time};
 
-/// Options of [`robstab`] (and of the sweeps of [`crate::wcgain`] and [`crate::robperf`]).
+/// Options of [`robstab()`] (and of the sweeps of [`crate::wcgain()`] and [`crate::robperf`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RobustOptions {
     /// Frequencies in rad/s; `None` → the automatic grid plus ω = 0.
@@ -69,7 +69,7 @@ pub enum WorstValue {
         /// Δ(jω_c) in own units (rows×cols).
         at_frequency: Mat<c64>,
         /// A real-rational stable Δ(s) interpolating it.
-        realization: Ss,
+        realization: Box<Ss>,
     },
 }
 
@@ -297,7 +297,7 @@ fn worst_from(
                     Mat::from_fn(*rows, *cols, |i, j| q[(ro + i, co + j)] * (scale_t * bound));
                 let s1 = BlockStructure::new(vec![Block::Full { rows: *rows, cols: *cols }])?;
                 let realization = realize_delta(blk.as_ref(), &s1, w0, time)?;
-                WorstValue::Dynamics { at_frequency: blk, realization }
+                WorstValue::Dynamics { at_frequency: blk, realization: Box::new(realization) }
             }
         };
         out.push((info.atom.name().to_string(), v));
@@ -586,6 +586,32 @@ mod tests {
         assert!((r.margin_upper - 3.0).abs() < 1e-4, "{r:?}");
         let WorstValue::Complex(cw) = r.worst[0].1 else { panic!("complex") };
         assert!((cw - c64::new(-1.0, 0.0)).norm() < 1e-4, "{cw:?}");
+    }
+
+    #[test]
+    fn discrete_loop_gain_margin() {
+        // k/(z − 0.5) in unit feedback: pole 0.5 − k leaves the unit disc at k = 1.5 (z = −1)
+        // and k = −0.5 (z = 1); k = 0.5 ± 0.5 gives margin 2 either way.
+        let ts = 0.1;
+        let p = Ss::new_discrete(
+            faer::mat![[0.5]],
+            faer::mat![[1.0]],
+            faer::mat![[1.0]],
+            faer::mat![[0.0]],
+            ts,
+        )
+        .unwrap();
+        let k = ureal("k", 0.5, Range::PlusMinus(0.5)).unwrap();
+        let cl =
+            feedback(&Uss::certain(p).times(&k).unwrap(), &Uss::from(1.0), FeedbackSign::Negative)
+                .unwrap();
+        assert!(cl.lft_matrix().time().is_discrete());
+        let r = robstab(&cl, &RobustOptions::default()).unwrap();
+        assert!((r.margin_upper - 2.0).abs() < 1e-8, "{r:?}");
+        assert!((r.margin_lower - 2.0).abs() < 1e-3, "{r:?}");
+        let s = usubs(&cl, &r.worst_values()).unwrap().to_ss().unwrap();
+        let rho = poles(&s).unwrap().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        assert!((rho - 1.0).abs() < 1e-7, "{rho}");
     }
 
     #[test]

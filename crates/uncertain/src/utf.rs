@@ -95,7 +95,7 @@ pub fn utf(num: &[Uss], den: &[Uss]) -> Result<Uss> {
     // Normalise a certain leading denominator coefficient.
     let (den_coeffs, num_coeffs, lead_loop): (Vec<Uss>, Vec<Uss>, Option<Uss>) =
         match certain_value(&den[0]) {
-            Some(a0) if a0 == 0.0 => {
+            Some(0.0) => {
                 return Err(UncertainError::InvalidArgument(
                     "utf: the leading denominator coefficient is zero".into(),
                 ));

@@ -23,7 +23,7 @@
 //! ‖F_u(M, Δ)‖∞ < 1 (weights built into M), a margin k > 1 means: for every Δ with ‖Δ‖ ≤ k
 //! the system is stable and ‖F_u(M, Δ)‖∞ < 1/k (Zhou, Doyle & Glover 1996, Thm. 11.9).
 //!
-//! Both use the frequency grid and μ bounds of [`crate::robstab`]; like any grid-based
+//! Both use the frequency grid and μ bounds of [`crate::robstab()`]; like any grid-based
 //! analysis the upper bounds hold on the evaluated frequencies.
 
 use crate::error::{Result, UncertainError};

@@ -14,10 +14,13 @@
 //! $$\min s \ \text{s.t.}\ \frac{N_j/u_j - \lambda M_j}{M^0_j} \le s,\
 //!   \frac{\ell_j M_j - \lambda N_j}{N^0_j} \le s,\ M_j \ge 0,\
 //!   \textstyle\sum_k M_k/M^0_k = K$$
-//! (clarabel, Goulart & Chen 2024) has s* < 0 exactly when λ can be lowered; its solution
-//! gives the next λ. The weights 1/M⁰, 1/N⁰ make the LP rows relative errors, which is what
-//! gives the method its superlinear convergence — a uniform slack would, as in plain
-//! bisection, only find *some* point at level t. Polynomials are evaluated in the basis
+//! (clarabel, Goulart & Chen 2024) has s* < 0 exactly when every ratio can be brought
+//! below λ, whatever the (positive) weights; its solution's value is the next upper end.
+//! The weights 1/M⁰, 1/N⁰ make the rows relative errors: at λ = the current value this is
+//! the Dinkelbach step, which gains a lot far from the optimum; once such steps gain less
+//! than [`tol::FIT_DINKELBACH_GAIN`], λ is bisected between the largest level shown
+//! infeasible and the current value (each feasible LP still moves the upper end to its
+//! solution's value, not just to the trial λ). Polynomials are evaluated in the basis
 //! `xⁱ/Σ_l x^l`, whose entries lie in [0, 1] at every x ≥ 0 (and tend to the leading
 //! coefficient at x = ∞).
 //!
@@ -25,10 +28,14 @@
 //! (the leading coefficients) and a grid extending [`tol::FIT_RANGE_DECADES`] beyond the
 //! data, with `[ℓ, u] = [min y/σ, σ·max y]` (σ = [`tol::FIT_RANGE_SLACK`]): |D|² stays
 //! within a factor σ of the range of the data off the grid,
-//! N and M are positive there and D is biproper. Positivity *between* the points is then
-//! checked exactly on the roots of N and M; a positive real root (a zero or pole of D on the
-//! jω axis) is added to the point set and the LP solved again (a cutting-plane / exchange
-//! method for the semi-infinite constraint, Hettich & Kortanek 1993, SIAM Review 35(3)).
+//! and D is biproper. N and M are kept nonnegative on all of [0, ∞) by the Markov–Lukács
+//! theorem: `P(x) = σ₀(x) + x σ₁(x)` with σ₀, σ₁ sums of squares, i.e. positive
+//! semidefinite Gram matrices (Nesterov 2000, "Squared functional systems and optimization
+//! problems", in High Performance Optimization), so each step is a small SDP with 3×3 PSD
+//! cones rather than a pure LP. A remaining positive real root of N or M (a double root
+//! touching zero between points, which would put a zero or pole of D on the jω axis) is
+//! added to the point set and the step solved again (cutting planes, Hettich & Kortanek
+//! 1993, SIAM Review 35(3)).
 //!
 //! Frequencies are scaled by the geometric centre ω_c of the grid and magnitudes by their
 //! geometric mean before the LP, so that the coefficients stay O(1) for moderate orders.
@@ -67,9 +74,16 @@ pub(crate) struct RatioFit {
     /// Coefficients of M, lowest power first (scaled x).
     pub(crate) den: Vec<f64>,
     /// `max_k |ln(N_k/M_k) − ln y_k|` over the samples (nepers of |D|²).
+    #[allow(dead_code)] // kept for debugging and the unit tests
     pub(crate) level: f64,
     /// LP solves used.
     pub(crate) solves: usize,
+}
+
+/// Orders of the Gram matrices of σ₀ and σ₁ in `P(x) = σ₀(x) + x σ₁(x)` for deg P ≤ r
+/// (Markov–Lukács: every polynomial nonnegative on [0, ∞) has this form).
+fn gram_sizes(r: usize) -> [usize; 2] {
+    [r / 2 + 1, if r >= 1 { (r - 1) / 2 + 1 } else { 0 }]
 }
 
 /// `[x⁰, x¹, …, x^r] / Σᵢ xⁱ` at a point (the unit vector `e_r` at x = ∞).
@@ -181,9 +195,44 @@ impl Problem {
         w: &[(f64, f64)],
         r: usize,
     ) -> Result<Option<(Vec<f64>, Vec<f64>, f64)>, DscaleError> {
-        let nv = 2 * r + 3;
         let si = 2 * r + 2;
+        let grams = [gram_sizes(r), gram_sizes(r)];
+        let gram_vars: usize = grams.iter().flatten().map(|&n| n * (n + 1) / 2).sum();
+        let nv = 2 * r + 3 + gram_vars;
         let mut lp = SdpBuilder::new(nv);
+        // N, M ≥ 0 on [0, ∞): coefficients = those of σ₀(x) + x σ₁(x), σ SOS (Gram ⪰ 0).
+        let mut next = 2 * r + 3;
+        for (poly, sizes) in grams.iter().enumerate() {
+            let coeff0 = poly * (r + 1);
+            let mut eq: Vec<Vec<(usize, f64)>> = (0..=r).map(|k| vec![(coeff0 + k, 1.0)]).collect();
+            for (shift, &n) in sizes.iter().enumerate() {
+                if n == 0 {
+                    continue;
+                }
+                let mut lmi: Vec<(usize, faer::Mat<c64>)> = Vec::new();
+                for i in 0..n {
+                    for j in i..n {
+                        let k = i + j + shift;
+                        eq[k].push((next, if i == j { -1.0 } else { -2.0 }));
+                        let f = faer::Mat::from_fn(n, n, |a, b| {
+                            if (a, b) == (i, j) || (a, b) == (j, i) {
+                                c64::new(1.0, 0.0)
+                            } else {
+                                c64::new(0.0, 0.0)
+                            }
+                        });
+                        lmi.push((next, f));
+                        next += 1;
+                    }
+                }
+                let refs: Vec<(usize, faer::MatRef<'_, c64>)> =
+                    lmi.iter().map(|(k, f)| (*k, f.as_ref())).collect();
+                lp.add_lmi(None, &refs);
+            }
+            for row in &eq {
+                lp.add_equality(row, 0.0);
+            }
+        }
         let mut norm_row = vec![0.0; r + 1];
         let mut row: Vec<(usize, f64)> = Vec::with_capacity(nv);
         for (j, (p, &(n0, m0))) in self.points.iter().zip(w).enumerate() {
@@ -232,7 +281,7 @@ impl Problem {
         }
     }
 
-    /// The log-Chebyshev fit of order r by Dinkelbach iteration from `start` (ascending
+    /// The log-Chebyshev fit of order r by Dinkelbach steps and bisection from `start` (ascending
     /// coefficients of N, M of degree ≤ r, positive at every point; raised to degree r by
     /// the common factor (1 + x)ᵏ, which leaves N/M unchanged). `None` when no LP gave a
     /// better level than the start.
@@ -258,15 +307,27 @@ impl Problem {
         let level_start = level;
         let mut solves = 0;
         let mut cuts_left = tol::FIT_CUT_ROUNDS;
-        while solves < tol::FIT_MAX_SOLVES {
+        // Levels below `lo` are shown infeasible; `level` (the current solution's) is feasible.
+        let mut lo = 0.0_f64;
+        // Pure Dinkelbach steps (t = level) while they gain much; bisection steps otherwise.
+        let mut dinkelbach = true;
+        while solves < tol::FIT_MAX_SOLVES && level - lo > tol::FIT_T_ABS + tol::FIT_T_REL * level {
+            let t = if dinkelbach { level } else { 0.5 * (lo + level) };
             let w = self.weights(&num0, &den0);
             solves += 1;
-            let Some((num, den, s)) = self.dinkelbach_lp(level.exp(), &w, r)? else { break };
-            if s >= -tol::FIT_MARGIN_FLOOR {
-                break; // λ is optimal to the solver's accuracy
-            }
+            let sol = self.dinkelbach_lp(t.exp(), &w, r)?;
+            let Some((num, den, _)) = sol.filter(|x| x.2 < -tol::FIT_MARGIN_FLOOR) else {
+                // No solution with every ratio below e^t (or a solver failure: treated
+                // alike, since only certified solutions are ever kept).
+                lo = t;
+                dinkelbach = false;
+                continue;
+            };
             let cuts = Self::axis_roots(&num, &den)?;
-            if !cuts.is_empty() && cuts_left > 0 {
+            if !cuts.is_empty() {
+                if cuts_left == 0 {
+                    break;
+                }
                 cuts_left -= 1;
                 for x in cuts {
                     self.points.push(Point { x, lo: self.y_range.0, hi: self.y_range.1 });
@@ -274,16 +335,15 @@ impl Problem {
                 continue;
             }
             let Some(new_level) = self.level_of(&num, &den) else { break };
-            if !cuts.is_empty() || new_level >= level {
-                break;
+            if new_level >= level {
+                lo = lo.max(t.min(level));
+                dinkelbach = false;
+                continue;
             }
-            let gain = level - new_level;
+            dinkelbach = level - new_level > tol::FIT_DINKELBACH_GAIN * level;
             num0 = num;
             den0 = den;
             level = new_level;
-            if gain <= tol::FIT_T_ABS + tol::FIT_T_REL * level {
-                break;
-            }
         }
         if level < level_start {
             Ok(Some(RatioFit { num: num0, den: den0, level, solves }))

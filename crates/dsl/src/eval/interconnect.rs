@@ -12,7 +12,7 @@
 //!
 //! Identical sub-expressions are one block (common-subexpression elimination on the syntax
 //! tree), so `r - G * (u + d)` written in two outputs uses one copy of `G`'s states. The
-//! diagram is closed with [`statespace::interconnect::connect`] (MATLAB `connect`, μ-Tools
+//! diagram is closed with [`connect()`](statespace::interconnect::connect()) (MATLAB `connect`, μ-Tools
 //! `sysic`); its outputs are named after the interconnect's outputs (`z1`, or `z1(1)`, `z1(2)`
 //! for vector outputs) and its inputs after the input signals.
 

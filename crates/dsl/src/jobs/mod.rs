@@ -39,7 +39,7 @@ impl RunOutput {
 
 /// How one binding ended.
 enum Outcome {
-    Value(Value, Option<crate::report::JobResult>),
+    Value(Box<(Value, Option<crate::report::JobResult>)>),
     Failed(Failure),
     Skipped(String),
 }
@@ -84,7 +84,7 @@ pub fn run_program(
                     (None, Some(item)) => {
                         let ctx = Ctx { globals: &globals, loader, binding: name };
                         match evaluate(&ctx, item) {
-                            Ok((v, r)) => Outcome::Value(v, r),
+                            Ok(done) => Outcome::Value(Box::new(done)),
                             Err(f) => Outcome::Failed(f),
                         }
                     }
@@ -100,8 +100,8 @@ pub fn run_program(
         for (i, outcome, report) in done {
             let name = program.bindings[i].name.name.clone();
             match &outcome {
-                Outcome::Value(v, _) => {
-                    globals.insert(name, v.clone());
+                Outcome::Value(done) => {
+                    globals.insert(name, done.0.clone());
                 }
                 Outcome::Failed(_) => roots[i] = Some(name),
                 Outcome::Skipped(root) => roots[i] = Some(root.clone()),
@@ -162,9 +162,7 @@ fn job_report(
         hints: Vec::new(),
     };
     match outcome {
-        Outcome::Value(_, result) => {
-            JobReport { status: Status::Ok, result: result.clone(), ..base }
-        }
+        Outcome::Value(done) => JobReport { status: Status::Ok, result: done.1.clone(), ..base },
         Outcome::Failed(f) => JobReport {
             error: Some(f.message.clone()),
             span: f.span,
@@ -174,5 +172,50 @@ fn job_report(
         Outcome::Skipped(root) => {
             JobReport { error: Some(format!("skipped: depends on failed `{root}`")), ..base }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::NoLoader;
+    use crate::report::JobResult;
+
+    fn run(src: &str) -> RunOutput {
+        let a = crate::analyze(src);
+        assert!(!crate::has_errors(&a.diagnostics), "{:?}", a.diagnostics);
+        run_program(&a, "t.mu", &NoLoader, &|_| {})
+    }
+
+    #[test]
+    fn mussv_of_a_system_sweeps_frequency() {
+        // G(s) = 1/(s + 1) with one 1×1 block: μ(G(jω)) = |G(jω)|, peak 1 at ω = 0.
+        let out = run("let G = ss(-1, 1, 1, 0)\nlet m = mussv(G, full(1, 1))\n");
+        assert!(out.success(), "{:?}", out.diagnostics);
+        let Some(JobResult::Mu(m)) = &out.report.jobs[0].result else { panic!() };
+        assert!((m.upper - 1.0).abs() < 1e-9 && m.peak_frequency.is_some_and(|w| w < 1e-3));
+        let (w, u) = (m.omega.as_ref().unwrap(), m.upper_curve.as_ref().unwrap());
+        for (w, u) in w.iter().zip(u) {
+            assert!((u - 1.0 / (1.0 + w * w).sqrt()).abs() < 1e-8, "ω = {w}");
+        }
+    }
+
+    #[test]
+    fn failures_skip_dependents_and_keep_spans() {
+        let src = "let A = [1 0; 0 2]\nlet K = lqr(ss(A, [1; 0], eye(2), 0), eye(2), 1)\nlet n = hinfnorm(ss(-2, 1, 1, 0))\n";
+        let out = run(src);
+        assert!(!out.success());
+        let k = out.report.job("K").unwrap();
+        assert_eq!(k.span.text(src), "lqr(ss(A, [1; 0], eye(2), 0), eye(2), 1)");
+        assert!(k.error.as_deref().unwrap().starts_with("lqr: "));
+        assert_eq!(out.diagnostics.len(), 1);
+        let Some(JobResult::Hinf(h)) = &out.report.job("n").unwrap().result else { panic!() };
+        assert!((h.norm - 0.5).abs() < 1e-12);
+        // A job used by a later job: the later one is skipped, naming the root failure.
+        let out = run(
+            "let X = lyap([1 0; 0 -1], eye(2))\nlet A = [1 0; 0 2]\nlet r = care(A, [1; 0], eye(2), 1)\nlet y = 2 * hinfnorm(ss(-1, 1, 1, 0))\nlet z = h2norm(ss(-y, 1, 1, 0))\n",
+        );
+        assert_eq!(out.report.job("r").unwrap().status, Status::Error);
+        assert_eq!(out.report.job("z").unwrap().status, Status::Ok);
     }
 }

@@ -209,7 +209,11 @@ fn mussv(a: &CallArgs) -> Result<JobOutput, Failure> {
         }
         _ => {
             let g = system(a, "m")?;
-            let r = mu::mussv_system(&g, &s, None, &mu::SweepOptions::default())
+            // The automatic grid plus ω = 0, where low-frequency peaks sit.
+            let mut omega = statespace::freq::frequency_grid(&g, tol::POINTS_PER_DECADE)
+                .map_err(|e| fail(a, e))?;
+            omega.insert(0, 0.0);
+            let r = mu::mussv_system(&g, &s, Some(&omega), &mu::SweepOptions::default())
                 .map_err(|e| fail(a, e))?;
             MuResult {
                 upper: r.peak_upper,

@@ -103,16 +103,30 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
     comment_block(&mut h, &about);
     let _ = writeln!(h, " *");
     let _ = writeln!(h, " * Each call of {name}_step, once per sample period:");
-    let _ = writeln!(h, " *   v = C x + D y;  u = sat(v);  x <- A x + B y{}", if p.l.is_some() { " + L (u - v)" } else { "" });
-    let _ = writeln!(h, " * Inputs y: {}. Outputs u: {}.", p.input_names.join(", "), p.output_names.join(", "));
+    let _ = writeln!(
+        h,
+        " *   v = C x + D y;  u = sat(v);  x <- A x + B y{}",
+        if p.l.is_some() { " + L (u - v)" } else { "" }
+    );
+    let _ = writeln!(
+        h,
+        " * Inputs y: {}. Outputs u: {}.",
+        p.input_names.join(", "),
+        p.output_names.join(", ")
+    );
     let _ = writeln!(h, " */");
     let _ = writeln!(h, "#ifndef {up}_H\n#define {up}_H\n");
     let _ = writeln!(h, "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n");
     let _ = writeln!(h, "#define {nx} {} /* states */", p.n);
     let _ = writeln!(h, "#define {ny} {} /* controller inputs y (measurements) */", p.ny);
     let _ = writeln!(h, "#define {nu} {} /* controller outputs u (commands) */", p.nu);
-    let _ = writeln!(h, "#define {up}_TS {} /* sample time in seconds */\n", crate::ident::f64_17(p.ts));
-    let _ = writeln!(h, "/* Controller state; initialise with {name}_init before the first step. */");
+    let _ = writeln!(
+        h,
+        "#define {up}_TS {} /* sample time in seconds */\n",
+        crate::ident::f64_17(p.ts)
+    );
+    let _ =
+        writeln!(h, "/* Controller state; initialise with {name}_init before the first step. */");
     let _ = writeln!(h, "struct {name}_state {{");
     if p.n == 0 {
         let _ = writeln!(h, "    {real} x[1]; /* no states: unused */");
@@ -123,7 +137,10 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
     let _ = writeln!(h, "/* Sets the state to zero. */");
     let _ = writeln!(h, "void {name}_init(struct {name}_state *s);\n");
     let _ = writeln!(h, "/* One sample: reads y[{ny}], writes u[{nu}], advances the state. */");
-    let _ = writeln!(h, "void {name}_step(struct {name}_state *s, const {real} y[{ny}], {real} u[{nu}]);\n");
+    let _ = writeln!(
+        h,
+        "void {name}_step(struct {name}_state *s, const {real} y[{ny}], {real} u[{nu}]);\n"
+    );
     let _ = writeln!(h, "#ifdef __cplusplus\n}}\n#endif\n");
     let _ = writeln!(h, "#endif /* {up}_H */");
 
@@ -145,7 +162,8 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
         array2(&mut c, &p, real, &format!("{name}_L"), (&nx, &nu), l);
     }
     if p.n > 0 && !p.dense {
-        let _ = writeln!(c, "/* Row bands of A: row i has its non-zeros in columns [lo[i], hi[i]). */");
+        let _ =
+            writeln!(c, "/* Row bands of A: row i has its non-zeros in columns [lo[i], hi[i]). */");
         let lo: Vec<String> = p.band.iter().map(|b| b.0.to_string()).collect();
         let hi: Vec<String> = p.band.iter().map(|b| b.1.to_string()).collect();
         let _ = writeln!(c, "static const int {name}_A_lo[{nx}] = {{ {} }};", lo.join(", "));
@@ -156,11 +174,19 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
     if p.n == 0 {
         let _ = writeln!(c, "    s->x[0] = {zero};");
     } else {
-        let _ = writeln!(c, "    int i;\n    for (i = 0; i < {nx}; ++i) {{\n        s->x[i] = {zero};\n    }}");
+        let _ = writeln!(
+            c,
+            "    int i;\n    for (i = 0; i < {nx}; ++i) {{\n        s->x[i] = {zero};\n    }}"
+        );
     }
     let _ = writeln!(c, "}}\n");
-    let _ = writeln!(c, "void {name}_step(struct {name}_state *s, const {real} y[{ny}], {real} u[{nu}])\n{{");
-    let _ = writeln!(c, "    {real} v[{nu}]; /* unsaturated output */");
+    let _ = writeln!(
+        c,
+        "void {name}_step(struct {name}_state *s, const {real} y[{ny}], {real} u[{nu}])\n{{"
+    );
+    if p.l.is_some() {
+        let _ = writeln!(c, "    {real} v[{nu}]; /* unsaturated output */");
+    }
     let _ = writeln!(c, "    {real} w[{nu}]; /* saturated output */");
     if p.n > 0 {
         let _ = writeln!(c, "    {real} xn[{nx}];");
@@ -169,16 +195,33 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
     let _ = writeln!(c, "    for (i = 0; i < {nu}; ++i) {{");
     let _ = writeln!(c, "        {real} acc = {zero};");
     if p.n > 0 {
-        let _ = writeln!(c, "        for (j = 0; j < {nx}; ++j) {{\n            acc += {name}_C[i][j] * s->x[j];\n        }}");
+        let _ = writeln!(
+            c,
+            "        for (j = 0; j < {nx}; ++j) {{\n            acc += {name}_C[i][j] * s->x[j];\n        }}"
+        );
     }
-    let _ = writeln!(c, "        for (j = 0; j < {ny}; ++j) {{\n            acc += {name}_D[i][j] * y[j];\n        }}");
-    let _ = writeln!(c, "        v[i] = acc;\n        w[i] = acc;\n    }}");
+    let _ = writeln!(
+        c,
+        "        for (j = 0; j < {ny}; ++j) {{\n            acc += {name}_D[i][j] * y[j];\n        }}"
+    );
+    if p.l.is_some() {
+        let _ = writeln!(c, "        v[i] = acc;");
+    }
+    let _ = writeln!(c, "        w[i] = acc;\n    }}");
     for (i, (lo, hi)) in p.limits.iter().enumerate() {
         if let Some(hi) = hi {
-            let _ = writeln!(c, "    if (w[{i}] > {0}) {{\n        w[{i}] = {0};\n    }}", lit(&p, *hi));
+            let _ = writeln!(
+                c,
+                "    if (w[{i}] > {0}) {{\n        w[{i}] = {0};\n    }}",
+                lit(&p, *hi)
+            );
         }
         if let Some(lo) = lo {
-            let _ = writeln!(c, "    if (w[{i}] < {0}) {{\n        w[{i}] = {0};\n    }}", lit(&p, *lo));
+            let _ = writeln!(
+                c,
+                "    if (w[{i}] < {0}) {{\n        w[{i}] = {0};\n    }}",
+                lit(&p, *lo)
+            );
         }
     }
     if p.n > 0 {
@@ -190,9 +233,15 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
             let _ = writeln!(c, "        for (j = {name}_A_lo[i]; j < {name}_A_hi[i]; ++j) {{");
         }
         let _ = writeln!(c, "            acc += {name}_A[i][j] * s->x[j];\n        }}");
-        let _ = writeln!(c, "        for (j = 0; j < {ny}; ++j) {{\n            acc += {name}_B[i][j] * y[j];\n        }}");
+        let _ = writeln!(
+            c,
+            "        for (j = 0; j < {ny}; ++j) {{\n            acc += {name}_B[i][j] * y[j];\n        }}"
+        );
         if p.l.is_some() {
-            let _ = writeln!(c, "        for (j = 0; j < {nu}; ++j) {{\n            acc += {name}_L[i][j] * (w[j] - v[j]);\n        }}");
+            let _ = writeln!(
+                c,
+                "        for (j = 0; j < {nu}; ++j) {{\n            acc += {name}_L[i][j] * (w[j] - v[j]);\n        }}"
+            );
         }
         let _ = writeln!(c, "        xn[i] = acc;\n    }}");
         let _ = writeln!(c, "    for (i = 0; i < {nx}; ++i) {{\n        s->x[i] = xn[i];\n    }}");
@@ -201,5 +250,10 @@ pub fn generate_c(sys: &Ss, opts: &CodegenOptions) -> Result<CCode> {
     }
     let _ = writeln!(c, "    for (i = 0; i < {nu}; ++i) {{\n        u[i] = w[i];\n    }}");
     let _ = writeln!(c, "}}");
-    Ok(CCode { header_name: format!("{name}.h"), header: h, source_name: format!("{name}.c"), source: c })
+    Ok(CCode {
+        header_name: format!("{name}.h"),
+        header: h,
+        source_name: format!("{name}.c"),
+        source: c,
+    })
 }

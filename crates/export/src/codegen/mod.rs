@@ -144,7 +144,9 @@ impl Plan {
         }
         let mut limits = vec![(None, None); nu];
         if let Some(s) = &opts.saturation {
-            for (what, v) in [("saturation lower limits", &s.lower), ("saturation upper limits", &s.upper)] {
+            for (what, v) in
+                [("saturation lower limits", &s.lower), ("saturation upper limits", &s.upper)]
+            {
                 if v.len() != nu {
                     return Err(ExportError::DimensionMismatch {
                         what,
@@ -157,7 +159,12 @@ impl Plan {
             }
             for i in 0..nu {
                 let (lo, hi) = (s.lower[i], s.upper[i]);
-                if lo.is_nan() || hi.is_nan() || lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+                if lo.is_nan()
+                    || hi.is_nan()
+                    || lo > hi
+                    || lo == f64::INFINITY
+                    || hi == f64::NEG_INFINITY
+                {
                     return Err(ExportError::BadLimits { index: i, lower: lo, upper: hi });
                 }
                 limits[i] = (lo.is_finite().then_some(lo), hi.is_finite().then_some(hi));
@@ -222,8 +229,14 @@ mod tests {
     use faer::mat;
 
     fn kd() -> Ss {
-        Ss::new_discrete(mat![[0.5, 0.0], [0.0, 0.25]], mat![[1.0], [1.0]], mat![[1.0, 1.0]], mat![[0.0]], 0.01)
-            .unwrap()
+        Ss::new_discrete(
+            mat![[0.5, 0.0], [0.0, 0.25]],
+            mat![[1.0], [1.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+            0.01,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -242,26 +255,46 @@ mod tests {
             ..Default::default()
         };
         assert!(Plan::new(&kd(), &sat(-1.0, f64::INFINITY)).is_ok());
-        assert!(matches!(Plan::new(&kd(), &sat(1.0, -1.0)), Err(ExportError::BadLimits { index: 0, .. })));
-        assert!(matches!(Plan::new(&kd(), &sat(f64::NAN, 1.0)), Err(ExportError::BadLimits { .. })));
+        assert!(matches!(
+            Plan::new(&kd(), &sat(1.0, -1.0)),
+            Err(ExportError::BadLimits { index: 0, .. })
+        ));
+        assert!(matches!(
+            Plan::new(&kd(), &sat(f64::NAN, 1.0)),
+            Err(ExportError::BadLimits { .. })
+        ));
         let two = CodegenOptions {
             name: "k".into(),
             saturation: Some(Saturation::symmetric(&[1.0, 2.0])),
             ..Default::default()
         };
-        assert!(matches!(Plan::new(&kd(), &two), Err(ExportError::DimensionMismatch { rows: 2, expected_rows: 1, .. })));
+        assert!(matches!(
+            Plan::new(&kd(), &two),
+            Err(ExportError::DimensionMismatch { rows: 2, expected_rows: 1, .. })
+        ));
         let aw_only = CodegenOptions {
             name: "k".into(),
             anti_windup: Some(AntiWindup { gain: Mat::zeros(2, 1) }),
             ..Default::default()
         };
-        assert!(matches!(Plan::new(&kd(), &aw_only), Err(ExportError::AntiWindupWithoutSaturation)));
+        assert!(matches!(
+            Plan::new(&kd(), &aw_only),
+            Err(ExportError::AntiWindupWithoutSaturation)
+        ));
         let aw_bad = CodegenOptions {
             anti_windup: Some(AntiWindup { gain: Mat::zeros(3, 1) }),
             ..sat(-1.0, 1.0)
         };
-        assert!(matches!(Plan::new(&kd(), &aw_bad), Err(ExportError::DimensionMismatch { rows: 3, .. })));
-        let no_out = Ss::new_discrete(mat![[0.5]], mat![[1.0]], Mat::zeros(0, 1), Mat::zeros(0, 1), 0.1).unwrap();
-        assert!(matches!(Plan::new(&no_out, &ok), Err(ExportError::NoSignals { inputs: 1, outputs: 0 })));
+        assert!(matches!(
+            Plan::new(&kd(), &aw_bad),
+            Err(ExportError::DimensionMismatch { rows: 3, .. })
+        ));
+        let no_out =
+            Ss::new_discrete(mat![[0.5]], mat![[1.0]], Mat::zeros(0, 1), Mat::zeros(0, 1), 0.1)
+                .unwrap();
+        assert!(matches!(
+            Plan::new(&no_out, &ok),
+            Err(ExportError::NoSignals { inputs: 1, outputs: 0 })
+        ));
     }
 }

@@ -75,8 +75,12 @@ pub(crate) fn balance(sys: &Ss) -> Result<BalancedForm> {
     let hsv: Vec<f64> = (0..n).map(|i| s[i]).collect();
     let (smax, smin) = (hsv[0], hsv[n - 1]);
     let threshold = tol::MINIMALITY_FACTOR * n as f64 * tol::EPS;
-    if !(smin > threshold * smax) {
-        return Err(ExportError::NotMinimal { sigma_min: smin, sigma_max: smax, tolerance: threshold });
+    if smin.is_nan() || smin <= threshold * smax {
+        return Err(ExportError::NotMinimal {
+            sigma_min: smin,
+            sigma_max: smax,
+            tolerance: threshold,
+        });
     }
     let isq: Vec<f64> = hsv.iter().map(|x| 1.0 / x.sqrt()).collect();
     let mut t = &lc.u * v;

@@ -13,7 +13,8 @@
 //! * [`Realization::Modal`] — real block-diagonal (modal) form by ordered real Schur and
 //!   Sylvester decoupling (Bavely & Stewart 1979; see [`modal_bavely_stewart`](self) module),
 //!   with complex pairs as `[σ ω; −ω σ]` blocks: each pole lives in its own 1×1 or 2×2 block,
-//!   so rounding one coefficient moves one pole only. Works for any controller, stable or
+//!   so rounding one coefficient moves one pole only; each block is then scaled so that its
+//!   input and output coefficients have equal norms. Works for any controller, stable or
 //!   not. The code generators exploit the block structure (each state row only touches its
 //!   own block).
 //! * [`Realization::AsIs`] — keep the given coordinates.
@@ -144,7 +145,24 @@ fn apply(
 }
 
 fn modal(sys: &Ss, requested: Realization, fallback: Option<String>) -> Result<Realized> {
-    let f = modal_bavely_stewart::modal_form(sys.a())?;
+    let mut f = modal_bavely_stewart::modal_form(sys.a())?;
+    // Scale each block by a scalar d so that its rows of T⁻¹B and its columns of CT have
+    // equal Frobenius norms (a scalar similarity keeps the block, and its [σ ω; −ω σ] form,
+    // unchanged): no mode then carries a tiny input coefficient and a huge output one.
+    let (bn, cn) = (&f.t_inv * sys.b(), sys.c() * &f.t);
+    for &(st, sz) in &f.blocks {
+        let nb = bn.as_ref().subrows(st, sz).norm_l2();
+        let nc = cn.as_ref().subcols(st, sz).norm_l2();
+        if nb > 0.0 && nc > 0.0 && (nb / nc).is_finite() {
+            let d = (nb / nc).sqrt();
+            for k in st..st + sz {
+                for i in 0..f.t.nrows() {
+                    f.t[(i, k)] *= d;
+                    f.t_inv[(k, i)] /= d;
+                }
+            }
+        }
+    }
     apply(
         sys,
         requested,
@@ -242,5 +260,137 @@ pub fn realize(sys: &Ss, kind: Realization) -> Result<Realized> {
                 f.gramian_residuals,
             )
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ExportError;
+    use faer::{c64, mat};
+    use proptest::prelude::*;
+    use statespace::freq::freqresp;
+    use statespace::time::{Discretization, c2d};
+    use testkit::strategies::{random_mat, rng, seed, with_spectrum};
+
+    /// max over the grid of ‖G₁ − G₂‖_max / max(1, ‖G₁‖_max).
+    fn freq_distance(g1: &Ss, g2: &Ss) -> f64 {
+        let w = statespace::freq::logspace(-2.0, 2.0, 25);
+        let (r1, r2) = (freqresp(g1, &w).unwrap(), freqresp(g2, &w).unwrap());
+        let mut worst: f64 = 0.0;
+        for (a, b) in r1.values.iter().zip(&r2.values) {
+            let mut scale: f64 = 1.0;
+            let mut diff: f64 = 0.0;
+            for j in 0..a.ncols() {
+                for i in 0..a.nrows() {
+                    scale = scale.max(a[(i, j)].norm());
+                    let d: c64 = a[(i, j)] - b[(i, j)];
+                    diff = diff.max(d.norm());
+                }
+            }
+            worst = worst.max(diff / scale);
+        }
+        worst
+    }
+
+    fn system(s: u64, n_real: usize, n_pairs: usize, m: usize, p: usize) -> Ss {
+        let mut r = rng(s);
+        use rand::Rng;
+        let real: Vec<f64> = (0..n_real).map(|_| -r.random_range(0.1..5.0)).collect();
+        let pairs: Vec<(f64, f64)> =
+            (0..n_pairs).map(|_| (-r.random_range(0.1..3.0), r.random_range(0.2..6.0))).collect();
+        let a = with_spectrum(&mut r, &real, &pairs);
+        let n = a.nrows();
+        Ss::new(a, random_mat(&mut r, n, m), random_mat(&mut r, p, n), random_mat(&mut r, p, m))
+            .unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(40))]
+        #[test]
+        fn modal_and_balanced_keep_the_frequency_response(s in seed(), nr in 0usize..4, np in 0usize..3, m in 1usize..3, p in 1usize..3) {
+            prop_assume!(nr + np > 0);
+            let g = system(s, nr, np, m, p);
+            for kind in [Realization::Modal, Realization::Balanced, Realization::AsIs] {
+                let r = realize(&g, kind).unwrap();
+                prop_assert_eq!(r.used, kind);
+                prop_assert!(r.condition >= 1.0 - 1e-12 && r.condition.is_finite());
+                prop_assert!(r.inverse_residual < 1e-8 * r.condition.max(1.0));
+                let dist = freq_distance(&g, &r.system);
+                prop_assert!(dist < 1e-10 * r.condition.max(1.0), "{:?}: {}", kind, dist);
+            }
+            // Balanced: both Gramians equal diag(σ).
+            let r = realize(&g, Realization::Balanced).unwrap();
+            let wc = riccati::gram_c(r.system.a(), r.system.b()).unwrap().x;
+            let wo = riccati::gram_o(r.system.a(), r.system.c()).unwrap().x;
+            let sigma = Mat::from_fn(g.nstates(), g.nstates(), |i, j| if i == j { r.hsv[i] } else { 0.0 });
+            prop_assert!((&wc - &sigma).norm_l2() <= 1e-8 * r.hsv[0].max(1.0));
+            prop_assert!((&wo - &sigma).norm_l2() <= 1e-8 * r.hsv[0].max(1.0));
+            // Modal: blocks of size ≤ 2 for a generic spectrum, in [σ ω; −ω σ] form.
+            let r = realize(&g, Realization::Modal).unwrap();
+            let a = r.system.a();
+            for &(st, sz) in &r.blocks {
+                if sz == 2 {
+                    prop_assert_eq!(a[(st, st)], a[(st + 1, st + 1)]);
+                    prop_assert_eq!(a[(st, st + 1)], -a[(st + 1, st)]);
+                }
+            }
+        }
+
+        #[test]
+        fn discrete_realizations_keep_the_frequency_response(s in seed(), nr in 1usize..4, np in 0usize..2) {
+            let g = c2d(&system(s, nr, np, 1, 1), 0.05, Discretization::Zoh).unwrap();
+            for kind in [Realization::Modal, Realization::Balanced] {
+                let r = realize(&g, kind).unwrap();
+                prop_assert_eq!(r.used, kind);
+                prop_assert!(freq_distance(&g, &r.system) < 1e-10 * r.condition.max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn unstable_controller_falls_back_to_modal() {
+        // An integrator plus a lag: no Gramians.
+        let k = Ss::new(
+            mat![[0.0, 0.0], [1.0, -2.0]],
+            mat![[1.0], [0.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
+        let r = realize(&k, Realization::Balanced).unwrap();
+        assert_eq!(r.used, Realization::Modal);
+        assert!(
+            r.fallback.as_deref().is_some_and(|f| f.contains("not stable")),
+            "{:?}",
+            r.fallback
+        );
+        assert!(freq_distance(&k, &r.system) < 1e-12);
+    }
+
+    #[test]
+    fn non_minimal_controller_cannot_be_balanced() {
+        let k = Ss::new(
+            mat![[-1.0, 0.0], [0.0, -2.0]],
+            mat![[1.0], [0.0]],
+            mat![[1.0, 1.0]],
+            mat![[0.0]],
+        )
+        .unwrap();
+        assert!(matches!(realize(&k, Realization::Balanced), Err(ExportError::NotMinimal { .. })));
+        assert!(realize(&k, Realization::Modal).is_ok());
+    }
+
+    #[test]
+    fn transform_gain_maps_coordinates() {
+        let g = system(5, 2, 1, 1, 1);
+        let r = realize(&g, Realization::Balanced).unwrap();
+        let l = Mat::from_fn(4, 1, |i, _| i as f64);
+        let ln = r.transform_gain(l.as_ref()).unwrap();
+        testkit::approx::assert_mat_close((&r.t * &ln).as_ref(), l.as_ref(), 1e-10, 1e-10);
+        assert!(matches!(
+            r.transform_gain(Mat::<f64>::zeros(3, 1).as_ref()),
+            Err(ExportError::DimensionMismatch { .. })
+        ));
     }
 }

@@ -172,7 +172,10 @@ mod tests {
         // Exact zeros outside the blocks.
         for i in 0..7 {
             for j in 0..7 {
-                let same = f.blocks.iter().any(|&(st, sz)| (st..st + sz).contains(&i) && (st..st + sz).contains(&j));
+                let same = f
+                    .blocks
+                    .iter()
+                    .any(|&(st, sz)| (st..st + sz).contains(&i) && (st..st + sz).contains(&j));
                 if !same {
                     assert_eq!(f.a[(i, j)], 0.0);
                 }

@@ -1,0 +1,122 @@
+//! Skogestad & Postlethwaite's distillation-column μ-synthesis by D-K iteration
+//! ("Multivariable Feedback Control", 2nd ed. 2005, §8.12.4, Table 8.2).
+//!
+//! Plant and weights: G = 1/(75s+1)·[87.8 −86.4; 108.2 −109.6], input uncertainty
+//! W_I = (s+0.2)/(0.5s+1)·I₂, performance W_P = 0.5(10s+1)/(10s+10⁻⁵)·I₂ (the book's
+//! MATLAB code: `Wp = 0.5*tf([10 1],[10 1.e-5])`), blk = [1 1; 1 1; 2 2],
+//! ω = logspace(−3, 3, 61).
+//!
+//! The generalized plant is the book's `sysic` interconnection: inputs
+//! `[u_Δ (2); w (2); u (2)]`, outputs `[y_Δ (2); z (2); v (2)]` with
+//!   y_Δ = W_I u,  z = W_P (G (u + u_Δ) + w),  v = −(G (u + u_Δ) + w),
+//! i.e. `outputvar = '[Wi; Wp; -G-w]'`, `input_to_G = '[u+ydel]'`, `input_to_Wp = '[G+w]'`,
+//! `input_to_Wi = '[u]'`.
+//!
+//! Published peak μ per iteration: MATLAB (Robust Control Toolbox) 1.1798, 1.0275, 1.0207,
+//! …, ≈ 0.9975; μ-Tools 1.1818, 1.0238, 1.0189; the μ-optimal controller reaches 0.974.
+
+use std::cell::RefCell;
+
+use dscale::BlockStructure;
+use faer::Mat;
+use statespace::Ss;
+use statespace::analysis::{is_stable, zeros};
+use statespace::freq::logspace;
+use synth::musyn::{MusynOptions, MusynProblem, OmegaGrid, musyn};
+
+/// The book's interconnection, with states `[x_G (2); x_I (2); x_P (2)]`:
+/// G = G0/(75s+1): ẋ_G = −x_G/75 + (u + u_Δ)/75, G·(u+u_Δ) = G0 x_G;
+/// W_I = 2 − 3.6/(s+2): ẋ_I = −2x_I + u, y_Δ = −3.6 x_I + 2u;
+/// W_P = 0.5(s+0.1)/(s+10⁻⁶) = 0.5 + 0.5(0.1−10⁻⁶)/(s+10⁻⁶): ẋ_P = −10⁻⁶ x_P + e,
+/// z = 0.5(0.1−10⁻⁶) x_P + 0.5 e with e = G0 x_G + w.
+fn distillation_plant() -> Ss {
+    let g0 = [[87.8, -86.4], [108.2, -109.6]];
+    let eps = 1e-6;
+    let mut a = Mat::<f64>::zeros(6, 6);
+    let mut b = Mat::<f64>::zeros(6, 6);
+    let mut c = Mat::<f64>::zeros(6, 6);
+    let mut d = Mat::<f64>::zeros(6, 6);
+    for i in 0..2 {
+        // x_G
+        a[(i, i)] = -1.0 / 75.0;
+        b[(i, i)] = 1.0 / 75.0; // u_Δ
+        b[(i, 4 + i)] = 1.0 / 75.0; // u
+        // x_I
+        a[(2 + i, 2 + i)] = -2.0;
+        b[(2 + i, 4 + i)] = 1.0;
+        // x_P
+        a[(4 + i, 4 + i)] = -eps;
+        for j in 0..2 {
+            a[(4 + i, j)] = g0[i][j];
+        }
+        b[(4 + i, 2 + i)] = 1.0; // w
+        // y_Δ
+        c[(i, 2 + i)] = -3.6;
+        d[(i, 4 + i)] = 2.0;
+        // z
+        for j in 0..2 {
+            c[(2 + i, j)] = 0.5 * g0[i][j];
+            c[(4 + i, j)] = -g0[i][j];
+        }
+        c[(2 + i, 4 + i)] = 0.5 * (0.1 - eps);
+        d[(2 + i, 2 + i)] = 0.5;
+        // v
+        d[(4 + i, 2 + i)] = -1.0;
+    }
+    Ss::new(a, b, c, d).unwrap()
+}
+
+#[test]
+fn distillation_dk_iteration_follows_the_published_trajectory() {
+    let p = distillation_plant();
+    let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+    let lines = RefCell::new(Vec::new());
+    let progress = |r: &synth::musyn::IterationRecord| lines.borrow_mut().push(r.to_string());
+    let opts = MusynOptions {
+        max_iter: 10,
+        omega: OmegaGrid::Given(logspace(-3.0, 3.0, 61)),
+        // Run all ten iterations unless μ < 1 is reached (the book's goal).
+        tol: 1e-6,
+        target_mu: Some(1.0),
+        fit_accept_log_error: 0.01,
+        progress: Some(&progress),
+        ..MusynOptions::default()
+    };
+    let sol =
+        musyn(&MusynProblem { plant: &p, structure: &blk, nmeas: 2, ncon: 2 }, &opts).unwrap();
+    let peaks: Vec<f64> = sol.history.iter().map(|r| r.mu_peak).collect();
+    assert_eq!(lines.borrow().len(), sol.history.len());
+
+    // First three iterations within 2 % of the published values (MATLAB's toolbox).
+    let matlab = [1.1798, 1.0275, 1.0207];
+    for (k, (&ours, &theirs)) in peaks.iter().zip(&matlab).enumerate() {
+        let rel = (ours - theirs).abs() / theirs;
+        assert!(
+            rel <= 0.02,
+            "iteration {}: peak μ {ours} vs published {theirs} ({:?})",
+            k + 1,
+            lines.borrow()
+        );
+    }
+    // ≤ 1.00 within ten iterations, and never below the μ-optimal floor 0.974 (a bound
+    // below it would be a wrong μ computation).
+    assert!(sol.mu_peak <= 1.0, "best peak μ {} after {:?}", sol.mu_peak, lines.borrow());
+    assert!(sol.mu_peak >= 0.974 * 0.995, "{}", sol.mu_peak);
+    // The kept controller is never worse than the first iteration's.
+    assert!(sol.mu_peak <= peaks[0]);
+    assert!(is_stable(&sol.closed_loop).unwrap());
+    assert!((sol.robust_performance_margin - 1.0 / sol.mu_peak).abs() < 1e-12);
+    // Every fitted D is stable and minimum phase, with its error reported.
+    let d = sol.d_scalings.as_ref().expect("fitted scalings of the best iteration");
+    for b in &d.per_block {
+        for e in &b.entries {
+            assert!(is_stable(&e.system).unwrap() && is_stable(&e.inverse).unwrap());
+            assert!(zeros(&e.system).unwrap().iter().all(|z| z.re < 0.0));
+            assert!(e.max_log_error.is_finite() && e.max_log_error >= 0.0);
+        }
+    }
+    // The performance block's scaling is the normalised constant 1.
+    assert_eq!(d.orders()[2], 0);
+    let t = sol.timing;
+    assert!(t.k_step + t.mu_sweep + t.fitting <= t.total * 1.01 + 1e-3);
+}
