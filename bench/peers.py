@@ -35,6 +35,31 @@ def generate(rng, quick=False):
             "A": a.tolist(), "B": rng.standard_normal((n, 2)).tolist(),
             "C": rng.standard_normal((2, n)).tolist(), "D": np.zeros((2, 2)).tolist(),
         }
+    for n in ([100] if quick else [100, 200]):
+        a = _stable(rng, n)
+        problems[f"balred n={n}"] = {
+            "kind": "balred", "order": 10,
+            "A": a.tolist(), "B": rng.standard_normal((n, 2)).tolist(),
+            "C": rng.standard_normal((2, n)).tolist(), "D": np.zeros((2, 2)).tolist(),
+        }
+    for n in ([20] if quick else [20, 50, 100]):
+        # Plant with w (4), u (2) inputs and z (4), y (2) outputs; D12 = [0; I], D21 = [0 I]
+        # (the regular case every peer handles).
+        a = rng.standard_normal((n, n)) / np.sqrt(n)
+        b1 = rng.standard_normal((n, 4))
+        b2 = rng.standard_normal((n, 2))
+        c1 = np.vstack([rng.standard_normal((2, n)), np.zeros((2, n))])
+        c2 = rng.standard_normal((2, n))
+        d11 = np.zeros((4, 4))
+        d12 = np.vstack([np.zeros((2, 2)), np.eye(2)])
+        d21 = np.hstack([np.zeros((2, 2)), np.eye(2)])
+        d22 = np.zeros((2, 2))
+        problems[f"hinfsyn n={n}"] = {
+            "kind": "hinfsyn", "nmeas": 2, "ncon": 2,
+            "A": a.tolist(), "B": np.hstack([b1, b2]).tolist(),
+            "C": np.vstack([c1, c2]).tolist(),
+            "D": np.block([[d11, d12], [d21, d22]]).tolist(),
+        }
     return problems
 
 
@@ -72,5 +97,19 @@ def time_all(problems):
             out[name] = {
                 "slycot ab13dd": _median_time(
                     lambda: slycot.ab13dd("C", "I", "N", "D", n, m, pp, a, e, b, c, d)),
+            }
+        elif kind == "balred":
+            import control
+            sys = control.ss(*(np.array(p[k]) for k in "ABCD"))
+            out[name] = {
+                "python-control balred (slycot ab09ad)":
+                    _median_time(lambda: control.balred(sys, p["order"], method="truncate")),
+            }
+        elif kind == "hinfsyn":
+            import control
+            plant = control.ss(*(np.array(p[k]) for k in "ABCD"))
+            out[name] = {
+                "python-control hinfsyn (slycot sb10ad)":
+                    _median_time(lambda: control.hinfsyn(plant, p["nmeas"], p["ncon"])),
             }
     return out

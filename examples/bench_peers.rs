@@ -3,9 +3,11 @@
 //! Usage: `cargo run --release --example bench_peers -- bench/out/problems.json`
 //!
 //! Reads the problems written by `bench/peers.py` (a JSON object `{name: problem}`, matrices
-//! as row-major nested lists; kinds `care` {A, B, Q, R} and `hinfnorm` {A, B, C, D}), times
-//! `riccati::care` (Hamiltonian Schur method, default options) and
-//! `statespace::norm::hinfnorm` (default tolerance) single-threaded (faer `Par::Seq`), and
+//! as row-major nested lists; kinds `care` {A, B, Q, R}, `hinfnorm` {A, B, C, D}, `balred` {A, B, C, D, order} and
+//! `hinfsyn` {A, B, C, D, nmeas, ncon}), times `riccati::care` (Hamiltonian Schur method,
+//! default options), `statespace::norm::hinfnorm` (default tolerance),
+//! `reduce::balanced_truncation` (square-root, given order) and `synth::hinfsyn` (Riccati
+//! method, default γ tolerance) single-threaded (faer `Par::Seq`), and
 //! prints `{name: median seconds}` to stdout in the order (kind, n). Timing follows
 //! `bench/peers.py`: one warm-up run, then at least 3 and at most 50 runs within ~0.5 s.
 
@@ -72,6 +74,30 @@ fn time_problem(name: &str, p: &Value) -> Result<f64, String> {
                 statespace::norm::hinfnorm(&sys, 0.0)
                     .map(|_| ())
                     .map_err(|e| format!("{name}: {e}"))
+            })
+        }
+        Some("balred") => {
+            let sys = statespace::Ss::new(get("A")?, get("B")?, get("C")?, get("D")?)
+                .map_err(|e| format!("{name}: {e}"))?;
+            let order = p["order"].as_u64().ok_or_else(|| format!("{name}: no order"))? as usize;
+            let opts = reduce::BalredOptions::order(order);
+            median_time(|| {
+                reduce::balanced_truncation(&sys, &opts)
+                    .map(|_| ())
+                    .map_err(|e| format!("{name}: {e}"))
+            })
+        }
+        Some("hinfsyn") => {
+            let plant = statespace::Ss::new(get("A")?, get("B")?, get("C")?, get("D")?)
+                .map_err(|e| format!("{name}: {e}"))?;
+            let count = |k: &str| {
+                p[k].as_u64().map(|v| v as usize).ok_or_else(|| format!("{name}: no {k}"))
+            };
+            let problem =
+                synth::HinfProblem { plant: &plant, nmeas: count("nmeas")?, ncon: count("ncon")? };
+            let opts = synth::HinfOptions::default();
+            median_time(|| {
+                synth::hinfsyn(&problem, &opts).map(|_| ()).map_err(|e| format!("{name}: {e}"))
             })
         }
         other => Err(format!("{name}: unknown problem kind {other:?}")),

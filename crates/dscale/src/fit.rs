@@ -80,9 +80,15 @@ pub struct ScalarFit {
     pub order: usize,
     /// `max_k |ln|D(jω_k)| − ln d_k|` (nepers; `e^err − 1` is the relative magnitude error).
     pub max_log_error: f64,
-    /// Whether `max_log_error` is within the acceptance threshold.
+    /// The error the order selection uses: `max_log_error` for a plain fit; for a fit
+    /// weighted by a μ curve ([`fit_magnitude_weighted`]), the largest error in excess of
+    /// each point's allowance `ln(μ_max/μ_k)`, which bounds the relative increase of the
+    /// μ upper bound (for this scaling alone) caused by the fit: `e^err − 1`.
+    pub max_weighted_error: f64,
+    /// Whether `max_weighted_error` is within the acceptance threshold.
     pub accepted: bool,
-    /// The best error reached at each order tried (`errors_by_order[r]` for order r).
+    /// The best (weighted) error reached at each order tried (`errors_by_order[r]` for
+    /// order r).
     pub errors_by_order: Vec<f64>,
     /// Zeros of D (left half plane, rad/s).
     pub zeros: Vec<c64>,
@@ -131,6 +137,9 @@ pub struct DFit {
     pub order: usize,
     /// Largest error of all scalar fits (nepers).
     pub max_log_error: f64,
+    /// Largest weighted error of all scalar fits (equal to `max_log_error` without μ
+    /// weighting); see [`ScalarFit::max_weighted_error`].
+    pub max_weighted_error: f64,
     /// Per block: the scalar fits.
     pub per_block: Vec<BlockFit>,
 }
@@ -175,18 +184,19 @@ fn realize_fit(
     g: f64,
     omega: &[f64],
     d: &[f64],
-) -> Result<(Ss, Ss, spectral::Factor, f64), DscaleError> {
+    allow: &[f64],
+) -> Result<(Ss, Ss, spectral::Factor, f64, f64), DscaleError> {
     let f = spectral::factor(num, den, omega_c, g)?;
     let sys = spectral::realize(&f.zeros, &f.poles, f.gain)?;
     let inv = spectral::realize(&f.poles, &f.zeros, 1.0 / f.gain)?;
     let r = freqresp(&sys, omega)?;
-    let err = r
-        .values
-        .iter()
-        .zip(d)
-        .map(|(v, dk)| (v[(0, 0)].norm().ln() - dk.ln()).abs())
-        .fold(0.0_f64, f64::max);
-    Ok((sys, inv, f, err))
+    let (mut err, mut werr) = (0.0_f64, 0.0_f64);
+    for ((v, dk), a) in r.values.iter().zip(d).zip(allow) {
+        let e = (v[(0, 0)].norm().ln() - dk.ln()).abs();
+        err = err.max(e);
+        werr = werr.max(e - a);
+    }
+    Ok((sys, inv, f, err, werr))
 }
 
 /// Fits a stable, minimum-phase D(s) of order ≤ 5 to magnitude samples `d[k] = d(ω_k)`.
@@ -234,6 +244,57 @@ pub fn fit_magnitude(
     opts: &FitOptions,
 ) -> Result<ScalarFit, DscaleError> {
     check_samples(omega, d)?;
+    fit_impl(omega, d, &vec![0.0; d.len()], opts)
+}
+
+/// As [`fit_magnitude`], with the error at each frequency measured in excess of the
+/// allowance `ln(μ_max/μ_k)` given by a μ upper-bound curve `mu` (> 0, one per frequency):
+/// where μ is well below its peak the scaling may be fitted loosely without raising the
+/// peak. A scaling error e^δ on one block changes σ̄(D M D⁻¹) by at most e^|δ|, so a fit
+/// with `max_weighted_error = ε` keeps each point's bound below `μ_max·e^ε` (per block).
+/// Orders are selected on this weighted error.
+///
+/// # Errors
+/// As [`fit_magnitude`]; [`DscaleError::FitInput`] when `mu` has another length or a
+/// non-positive or non-finite entry.
+pub fn fit_magnitude_weighted(
+    omega: &[f64],
+    d: &[f64],
+    mu: &[f64],
+    opts: &FitOptions,
+) -> Result<ScalarFit, DscaleError> {
+    check_samples(omega, d)?;
+    check_mu(mu, d.len())?;
+    fit_impl(omega, d, &allowances(mu), opts)
+}
+
+fn check_mu(mu: &[f64], n: usize) -> Result<(), DscaleError> {
+    if mu.len() != n {
+        return Err(DscaleError::FitInput {
+            detail: format!("{} μ values for {n} samples", mu.len()),
+        });
+    }
+    if let Some((k, v)) = mu.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0)) {
+        return Err(DscaleError::FitInput {
+            detail: format!("μ value {k} is {v}; μ values must be finite and > 0"),
+        });
+    }
+    Ok(())
+}
+
+/// `ln(μ_max/μ_k)` per point.
+fn allowances(mu: &[f64]) -> Vec<f64> {
+    let peak = mu.iter().copied().fold(0.0_f64, f64::max);
+    mu.iter().map(|m| (peak / m).ln()).collect()
+}
+
+/// The fit with per-point error allowances `allow_k ≥ 0` (nepers of |D|).
+fn fit_impl(
+    omega: &[f64],
+    d: &[f64],
+    allow: &[f64],
+    opts: &FitOptions,
+) -> Result<ScalarFit, DscaleError> {
     let (orders, fixed) = match opts.order {
         FitOrder::Auto { max } => (max, false),
         FitOrder::Fixed(k) => (k, true),
@@ -255,29 +316,36 @@ pub fn fit_magnitude(
     let x: Vec<f64> = omega.iter().map(|w| (w / omega_c).powi(2)).collect();
     let y: Vec<f64> = logs.iter().map(|l| (2.0 * (l - mean)).exp()).collect();
 
-    // Order 0 in closed form: the geometric midpoint of the range.
-    let (lmin, lmax) =
-        logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| (a.min(l), b.max(l)));
-    let c0 = (0.5 * (lmin + lmax)).exp();
+    // Order 0 in closed form: the midpoint of the intersection of the bands
+    // [ln d_k − allow_k, ln d_k + allow_k] (the geometric midpoint of the range when
+    // there are no allowances).
+    let lo_max = logs.iter().zip(allow).map(|(l, a)| l - a).fold(f64::NEG_INFINITY, f64::max);
+    let hi_min = logs.iter().zip(allow).map(|(l, a)| l + a).fold(f64::INFINITY, f64::min);
+    let ln_c0 = 0.5 * (lo_max + hi_min);
+    let c0 = ln_c0.exp();
+    let err0 = logs.iter().map(|l| (l - ln_c0).abs()).fold(0.0_f64, f64::max);
+    let werr0 = logs.iter().zip(allow).map(|(l, a)| (l - ln_c0).abs() - a).fold(0.0_f64, f64::max);
     let one = |v: f64| faer::Mat::from_fn(1, 1, |_, _| v);
     let mut best = ScalarFit {
         system: Ss::gain(one(c0)),
         inverse: Ss::gain(one(1.0 / c0)),
         order: 0,
-        max_log_error: 0.5 * (lmax - lmin),
+        max_log_error: err0,
+        max_weighted_error: werr0,
         accepted: false,
-        errors_by_order: vec![0.5 * (lmax - lmin)],
+        errors_by_order: vec![werr0],
         zeros: Vec::new(),
         poles: Vec::new(),
         gain: c0,
         lp_solves: 0,
     };
-    let done = |b: &ScalarFit| !fixed && b.max_log_error <= accept;
+    let done = |b: &ScalarFit| !fixed && b.max_weighted_error <= accept;
     if done(&best) || orders == 0 {
-        best.accepted = best.max_log_error <= accept;
+        best.accepted = best.max_weighted_error <= accept;
         return Ok(best);
     }
-    let mut problem = log_chebyshev::Problem::new(&x, &y);
+    let slack: Vec<f64> = allow.iter().map(|a| (2.0 * a).exp()).collect();
+    let mut problem = log_chebyshev::Problem::new(&x, &y, &slack);
     // Start: the order-0 optimum, N/M = (c0/g)² in the normalised data.
     let mut start: (Vec<f64>, Vec<f64>) = (vec![(c0 / g).powi(2)], vec![1.0]);
     let mut solves = 0;
@@ -287,17 +355,18 @@ pub fn fit_magnitude(
             continue;
         }
         let fit = problem.fit(r, (&start.0, &start.1))?;
-        let mut err_r = best.max_log_error;
+        let mut err_r = best.max_weighted_error;
         if let Some(f) = fit {
             solves += f.solves;
-            match realize_fit(&f.num, &f.den, omega_c, g, omega, d) {
-                Ok((sys, inv, fac, err)) if err < best.max_log_error => {
-                    err_r = err;
+            match realize_fit(&f.num, &f.den, omega_c, g, omega, d, allow) {
+                Ok((sys, inv, fac, err, werr)) if werr < best.max_weighted_error => {
+                    err_r = werr;
                     best = ScalarFit {
                         system: sys,
                         inverse: inv,
                         order: r,
                         max_log_error: err,
+                        max_weighted_error: werr,
                         accepted: false,
                         errors_by_order: std::mem::take(&mut best.errors_by_order),
                         zeros: fac.zeros,
@@ -318,7 +387,7 @@ pub fn fit_magnitude(
         }
     }
     best.lp_solves = solves;
-    best.accepted = best.max_log_error <= accept;
+    best.accepted = best.max_weighted_error <= accept;
     Ok(best)
 }
 
@@ -328,11 +397,13 @@ pub fn fit_magnitude(
 /// # Arguments
 /// * `omega` — the frequencies (rad/s, > 0).
 /// * `d` — one [`Scalings`] per frequency, all for the same structure.
+/// * `mu` — the μ upper bound per frequency to weigh the fits with
+///   ([`fit_magnitude_weighted`]), or `None` for plain fits.
 /// * `opts` — as [`fit_magnitude`], applied to each scalar fit.
 ///
 /// # Errors
-/// [`DscaleError::FitInput`] when `omega` and `d` differ in length, are empty, or the
-/// scalings are for different structures; the errors of [`fit_magnitude`].
+/// [`DscaleError::FitInput`] when `omega` and `d` (or `mu`) differ in length, are empty, or
+/// the scalings are for different structures; the errors of [`fit_magnitude`].
 ///
 /// # Method
 /// Full block i: the fit of `dᵢ(ω_k)` (its 1×1 block), repeated `cᵢ` times in `D_l` and
@@ -364,7 +435,10 @@ pub fn fit_scalings(omega: &[f64], d: &[Scalings], opts: &FitOptions) -> Result<
         let mut entries = Vec::with_capacity(n_entries);
         for j in 0..n_entries {
             let mags: Vec<f64> = d.iter().map(|x| x.blocks()[i][(j, j)].norm()).collect();
-            entries.push(fit_magnitude(omega, &mags, opts)?);
+            entries.push(match mu {
+                Some(mu) => fit_magnitude_weighted(omega, &mags, mu, opts)?,
+                None => fit_magnitude(omega, &mags, opts)?,
+            });
         }
         match b {
             Block::Full { rows, cols } => {
@@ -397,7 +471,12 @@ pub fn fit_scalings(omega: &[f64], d: &[Scalings], opts: &FitOptions) -> Result<
         .iter()
         .flat_map(|b| b.entries.iter().map(|e| e.max_log_error))
         .fold(0.0_f64, f64::max);
+    let max_weighted_error = per_block
+        .iter()
+        .flat_map(|b| b.entries.iter().map(|e| e.max_weighted_error))
+        .fold(0.0_f64, f64::max);
     Ok(DFit {
+        max_weighted_error,
         system: cat(&left)?,
         inverse: cat(&left_inv)?,
         right: cat(&right)?,

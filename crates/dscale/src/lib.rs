@@ -32,7 +32,10 @@ use lapack_faer as _;
 
 pub use bound::{SdpFailure, SolverStatus, UpperBound, UpperMethod};
 pub use error::DscaleError;
-pub use fit::{BlockFit, DFit, FitOptions, FitOrder, ScalarFit, fit_magnitude, fit_scalings};
+pub use fit::{
+    BlockFit, DFit, FitOptions, FitOrder, ScalarFit, fit_magnitude, fit_magnitude_weighted,
+    fit_scalings,
+};
 pub use scalings::{GScalings, Scalings, certify};
 pub use structure::{Block, BlockStructure};
 pub use upper_lmi::{LmiOptions, upper_bound_lmi};

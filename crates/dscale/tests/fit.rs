@@ -142,7 +142,7 @@ fn scalings_of_a_structure_are_fitted_per_block_and_assembled() {
             Scalings::from_blocks(&s, vec![one(d1), one(2.0), one(1.0)]).unwrap()
         })
         .collect();
-    let fit = fit_scalings(&w, &d, &FitOptions::default()).unwrap();
+    let fit = fit_scalings(&w, &d, None, &FitOptions::default()).unwrap();
     assert_eq!(fit.orders(), vec![1, 0, 0]);
     assert_eq!(fit.system.noutputs(), 4);
     assert_eq!(fit.right_inverse.ninputs(), 4);
@@ -157,7 +157,6 @@ fn scalings_of_a_structure_are_fitted_per_block_and_assembled() {
     let other = BlockStructure::new(vec![Block::Full { rows: 4, cols: 4 }]).unwrap();
     let mut mixed = d.clone();
     mixed[3] = Scalings::identity(&other);
-    assert!(fit_scalings(&w, &mixed, &FitOptions::default()).is_err());
-    assert!(fit_scalings(&w[..3], &d, &FitOptions::default()).is_err());
+    assert!(fit_scalings(&w, &mixed, None, &FitOptions::default()).is_err());
+    assert!(fit_scalings(&w[..3], &d, None, &FitOptions::default()).is_err());
 }
-

@@ -337,9 +337,7 @@ fn saturation_and_anti_windup_match_reference_recursion() {
     let (umin, umax) =
         lin.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
     assert!(
-        want.iter().all(|w| w.is_finite())
-            && want.contains(&hi)
-            && want.contains(&lo),
+        want.iter().all(|w| w.is_finite()) && want.contains(&hi) && want.contains(&lo),
         "input must saturate: linear output in [{umin}, {umax}]"
     );
     let plain = reference_saturated(&k, &y, lo, hi, &Mat::zeros(k.nstates(), 1));

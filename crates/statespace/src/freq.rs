@@ -12,6 +12,12 @@
 //! partial pivoting between adjacent rows (`O(n²)`), applied to the `m` right-hand sides, and
 //! a back substitution (`O(n²m)`), instead of `O(n³)` for a dense solve.
 //!
+//! Implementation: the elimination works on row operations, so each point copies
+//! `[sI − H | B̃]` into a **row-major** per-thread workspace (reused across points and calls,
+//! no allocation but the `p × m` result); the row swap, the row axpy and the dot products of
+//! the back substitution then all run at unit stride (on faer's column-major storage the same
+//! row operations stride by `n`, a cache miss per entry for large `n`).
+//!
 //! # Numerical aspects
 //! The reduction is backward stable, and Hessenberg LU with partial pivoting has growth at
 //! most `n` (Wilkinson). A pivot below `tol::SINGULAR · n · (‖H‖_F + |s|√n)` means `s` is a

@@ -23,6 +23,11 @@
 //!    critical frequency, and μ is evaluated there as well, so a peak of real μ that falls
 //!    between grid points (real μ is discontinuous in ω) still enters `margin_lower`.
 //!
+//! A ucomplex atom is a constant complex number, which a real model cannot hold: its line
+//! search uses the all-pass stand-in (same value at jω_c), and `worst` reports the complex
+//! constant, which makes det(I − M₁₁(jω_c)Δ) = 0. An ultidyn used k times is analysed as k
+//! independent full blocks; `worst` gives the first copy's value.
+//!
 //! # Numerical aspects
 //! `margin_upper` is a true upper bound (a destabilising perturbation of that size exists).
 //! `margin_lower` is a lower bound over the evaluated frequencies (as MATLAB's `robstab`);

@@ -108,12 +108,18 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 impl Problem {
-    /// The scaled problem from `x_k = (ω_k/ω_c)²` and normalised `y_k = (d_k/g)²`.
-    pub(crate) fn new(x: &[f64], y: &[f64]) -> Problem {
+    /// The scaled problem from `x_k = (ω_k/ω_c)²`, normalised `y_k = (d_k/g)²` and the
+    /// band factors `slack_k ≥ 1`: the ratio at sample k counts as exact anywhere in
+    /// `[y_k/slack_k, y_k·slack_k]` (all 1 for a plain fit).
+    pub(crate) fn new(x: &[f64], y: &[f64], slack: &[f64]) -> Problem {
         let lo = y.iter().copied().fold(f64::INFINITY, f64::min) / tol::FIT_RANGE_SLACK;
         let hi = y.iter().copied().fold(0.0_f64, f64::max) * tol::FIT_RANGE_SLACK;
-        let mut points: Vec<Point> =
-            x.iter().zip(y).map(|(&x, &y)| Point { x, lo: y, hi: y }).collect();
+        let mut points: Vec<Point> = x
+            .iter()
+            .zip(y)
+            .zip(slack)
+            .map(|((&x, &y), &s)| Point { x, lo: y / s, hi: y * s })
+            .collect();
         let samples = points.len();
         let xmin = x.iter().copied().fold(f64::INFINITY, f64::min);
         let xmax = x.iter().copied().fold(0.0_f64, f64::max);
@@ -379,7 +385,7 @@ mod tests {
         // y = (1 + x)/(0.1 + x) on x ∈ [1e-2, 1e2]; order 1 is exact.
         let x: Vec<f64> = (0..21).map(|k| 10f64.powf(-2.0 + 0.2 * k as f64)).collect();
         let y: Vec<f64> = x.iter().map(|x| (1.0 + x) / (0.1 + x)).collect();
-        let mut p = Problem::new(&x, &y);
+        let mut p = Problem::new(&x, &y, &vec![1.0; x.len()]);
         let f = p.fit(1, (&[1.0], &[1.0])).unwrap().unwrap();
         assert!(f.level < 2e-3, "level {}", f.level);
     }
