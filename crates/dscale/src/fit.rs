@@ -409,7 +409,12 @@ fn fit_impl(
 /// Full block i: the fit of `dᵢ(ω_k)` (its 1×1 block), repeated `cᵢ` times in `D_l` and
 /// `rᵢ` times in `D_r`. Repeated scalar block: one fit per diagonal entry of its Hermitian
 /// block (off-diagonal terms dropped; see the module documentation).
-pub fn fit_scalings(omega: &[f64], d: &[Scalings], opts: &FitOptions) -> Result<DFit, DscaleError> {
+pub fn fit_scalings(
+    omega: &[f64],
+    d: &[Scalings],
+    mu: Option<&[f64]>,
+    opts: &FitOptions,
+) -> Result<DFit, DscaleError> {
     if omega.len() != d.len() || omega.is_empty() {
         return Err(DscaleError::FitInput {
             detail: format!("{} frequencies but {} scalings", omega.len(), d.len()),

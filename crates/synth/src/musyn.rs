@@ -420,7 +420,7 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
         let last = iteration == max_iter || target || stalled;
         // D-step: fit the scalings of this sweep (also for the best controller's report).
         let new_d = if !last || improved {
-            Some(fit_scalings(&sweep.omega, &sweep.d, Some(&sweep.upper), &fit_opts)?)
+            Some(fit_scalings(&sweep.omega, &sweep.d, None, &fit_opts)?)
         } else {
             None
         };

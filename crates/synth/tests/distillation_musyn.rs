@@ -78,7 +78,8 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
         // Run all ten iterations unless μ < 1 is reached (the book's goal).
         tol: 1e-6,
         target_mu: Some(1.0),
-        fit_accept_log_error: 0.01,
+        fit_accept_log_error: 0.005,
+        hinf: synth::HinfOptions { rel_tol: 1e-4, ..Default::default() },
         progress: Some(&progress),
         ..MusynOptions::default()
     };
