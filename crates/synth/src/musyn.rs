@@ -121,7 +121,8 @@ pub struct MusynOptions<'a> {
     pub max_iter: usize,
     /// Order of each D-scale fit: automatic ≤ 5 (default) or fixed.
     pub fit_order: FitOrder,
-    /// Acceptable fit error for the automatic order (`0.0` → dscale's default, 5 %).
+    /// Acceptable fit error for the automatic order (default [`tol::MUSYN_FIT_ACCEPT`],
+    /// 0.5 %; `0.0` → dscale's general default, 5 %).
     pub fit_accept_log_error: f64,
     /// Frequency grid of the μ-steps.
     pub omega: OmegaGrid,
@@ -140,7 +141,8 @@ pub struct MusynOptions<'a> {
     /// Largest relative loss of peak μ accepted from the reduction (`0.0` →
     /// [`tol::MUSYN_REDUCE_MARGIN`]).
     pub reduce_margin: f64,
-    /// Options of each K-step.
+    /// Options of each K-step (default: [`HinfOptions::default`] with `rel_tol =`
+    /// [`tol::MUSYN_GAMMA_REL_TOL`]).
     pub hinf: HinfOptions,
     /// Called once per iteration with its record (the library never prints).
     pub progress: Option<&'a dyn Fn(&IterationRecord)>,
@@ -170,7 +172,7 @@ impl Default for MusynOptions<'_> {
         MusynOptions {
             max_iter: tol::MUSYN_MAX_ITER,
             fit_order: FitOrder::default(),
-            fit_accept_log_error: 0.0,
+            fit_accept_log_error: tol::MUSYN_FIT_ACCEPT,
             omega: OmegaGrid::Auto,
             tol: tol::MUSYN_TOL,
             target_mu: None,
@@ -178,7 +180,7 @@ impl Default for MusynOptions<'_> {
             seed: 0,
             reduce_to: None,
             reduce_margin: tol::MUSYN_REDUCE_MARGIN,
-            hinf: HinfOptions::default(),
+            hinf: HinfOptions { rel_tol: tol::MUSYN_GAMMA_REL_TOL, ..HinfOptions::default() },
             progress: None,
         }
     }
@@ -518,4 +520,80 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
         reduction,
         timing,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ẋ = −x + u_Δ + u, y_Δ = x + 0.5u, z = x + 0.5u, y = x + w: a 1-state plant with one Δ channel, one
+    /// performance channel, one measurement and one control.
+    fn small_plant() -> Ss {
+        let m = |r: usize, c: usize, v: &[f64]| Mat::from_fn(r, c, |i, j| v[i * c + j]);
+        Ss::new(
+            m(1, 1, &[-1.0]),
+            m(1, 3, &[1.0, 0.0, 1.0]),
+            m(3, 1, &[1.0, 1.0, 1.0]),
+            m(3, 3, &[0.0, 0.0, 0.5, 0.0, 0.0, 0.5, 0.0, 1.0, 0.0]),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn structure_that_does_not_fit_the_plant_is_an_error_with_sizes() {
+        let p = small_plant();
+        let s = BlockStructure::from_matlab(&[[1, 1], [2, 2]]).unwrap();
+        let e = musyn(
+            &MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 },
+            &MusynOptions::default(),
+        )
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            SynthError::StructureMismatch {
+                delta_rows: 3,
+                delta_cols: 3,
+                inputs: 3,
+                outputs: 3,
+                ..
+            }
+        ));
+        let s = BlockStructure::from_matlab(&[[1, 1], [1, 1]]).unwrap();
+        let mixed = MusynOptions { mixed_mu: true, ..MusynOptions::default() };
+        let prob = MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 };
+        assert!(matches!(musyn(&prob, &mixed), Err(SynthError::NotAvailable { .. })));
+        let bad =
+            MusynOptions { omega: OmegaGrid::Given(vec![1.0, -2.0]), ..MusynOptions::default() };
+        assert!(matches!(
+            musyn(&prob, &bad),
+            Err(SynthError::InvalidArgument { what: "omega", .. })
+        ));
+    }
+
+    #[test]
+    fn small_problem_keeps_the_best_controller_and_reports_every_iteration() {
+        let p = small_plant();
+        let s = BlockStructure::from_matlab(&[[1, 1], [1, 1]]).unwrap();
+        let count = std::cell::Cell::new(0);
+        let cb = |_: &IterationRecord| count.set(count.get() + 1);
+        let opts = MusynOptions {
+            max_iter: 3,
+            omega: OmegaGrid::Given(statespace::freq::logspace(-2.0, 2.0, 21)),
+            progress: Some(&cb),
+            reduce_to: Some(1),
+            ..MusynOptions::default()
+        };
+        let sol =
+            musyn(&MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 }, &opts).unwrap();
+        assert_eq!(count.get(), sol.history.len());
+        assert!(!sol.history.is_empty() && sol.history.len() <= 3);
+        let first = sol.history[0].mu_peak;
+        let best = sol.history.iter().map(|r| r.mu_peak).fold(f64::INFINITY, f64::min);
+        assert!(sol.mu_peak <= first * (1.0 + tol::MUSYN_REDUCE_MARGIN));
+        if sol.reduction.as_ref().is_none_or(|r| !r.accepted) {
+            assert_eq!(sol.mu_peak, best);
+        }
+        assert!(statespace::analysis::is_stable(&sol.closed_loop).unwrap());
+        assert_eq!(sol.history[0].mu_curve.len(), 21);
+    }
 }

@@ -137,3 +137,15 @@ pub const LMI_MARGIN_FRACTION: f64 = 0.5;
 /// `‖H‖`, so slow but well-damped poles (a weight's pole at −10⁻³ next to `‖H‖ ~ 10⁶`) pass;
 /// it only rejects `γ` within about `HAMILTONIAN_AXIS²` (relative) of an axis crossing.
 pub const HAMILTONIAN_AXIS: f64 = 1e-7;
+
+/// Default acceptance of `musyn`'s automatic D-fit order (log-magnitude error, nepers):
+/// late D-K iterations gain only a few tenths of a per cent of peak μ each, and a D-scale
+/// error e^δ can raise the bound by up to that factor, so fits must be at least this
+/// accurate for the iteration to keep descending (with dscale's general 5 % default the
+/// distillation example stalls near μ = 1.01).
+pub const MUSYN_FIT_ACCEPT: f64 = 5e-3;
+
+/// Relative γ tolerance of `musyn`'s K-steps (`HinfOptions::rel_tol` in the default
+/// options): ten times tighter than `hinfsyn`'s default [`GAMMA_REL_TOL`], since a
+/// suboptimal K-step costs directly in peak μ at the 0.1 % level D-K works at late on.
+pub const MUSYN_GAMMA_REL_TOL: f64 = 1e-4;

@@ -66,6 +66,9 @@ pub(crate) struct Problem {
     y_range: (f64, f64),
 }
 
+/// One LP's answer: ascending coefficients of N and M and the optimal excess s.
+type LpStep = (Vec<f64>, Vec<f64>, f64);
+
 /// A certified solution: ascending coefficients of N and M in the scaled x, and its error.
 #[derive(Debug, Clone)]
 pub(crate) struct RatioFit {
@@ -200,7 +203,7 @@ impl Problem {
         lambda: f64,
         w: &[(f64, f64)],
         r: usize,
-    ) -> Result<Option<(Vec<f64>, Vec<f64>, f64)>, DscaleError> {
+    ) -> Result<Option<LpStep>, DscaleError> {
         let si = 2 * r + 2;
         let grams = [gram_sizes(r), gram_sizes(r)];
         let gram_vars: usize = grams.iter().flatten().map(|&n| n * (n + 1) / 2).sum();
