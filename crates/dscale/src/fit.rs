@@ -9,10 +9,10 @@
 //! other fits).
 //!
 //! # Method
-//! 1. [`log_chebyshev`]: |D(jω)|² = N(ω²)/M(ω²) with N, M of degree r in x = ω², fitted in
+//! 1. `fit/log_chebyshev.rs`: |D(jω)|² = N(ω²)/M(ω²) with N, M of degree r in x = ω², fitted in
 //!    the log-Chebyshev sense by a Dinkelbach sequence of LPs solved with clarabel, with positivity of N
 //!    and M off the grid enforced by range constraints and cutting planes.
-//! 2. [`spectral`]: spectral factorisation of N and M (left-half-plane roots) gives D and,
+//! 2. `fit/spectral.rs`: spectral factorisation of N and M (left-half-plane roots) gives D and,
 //!    because D is minimum phase, a stable D⁻¹; both are realized as cascades of
 //!    first/second-order sections.
 //! 3. Order selection: orders 0, 1, … are fitted in turn (each starts from the previous
@@ -20,6 +20,9 @@
 //!    [`FitOptions::accept_log_error`] is chosen; or one given order.
 //!
 //! The error reported is measured on the realization itself, `max_k |ln|D(jω_k)| − ln d_k|`.
+//! [`fit_magnitude_weighted`] measures it instead in excess of `ln(μ_max/μ_k)` from a μ
+//! curve (where μ is far below its peak a loose fit costs nothing); `musyn` does not use it,
+//! because on the distillation example the loosely fitted low frequencies slowed D-K down.
 //!
 //! For a block structure ([`fit_scalings`]): a full block has a scalar D (one fit per block,
 //! applied as dᵢ(s)·I on its channels). A repeated scalar block has a Hermitian k×k D; it is

@@ -160,3 +160,29 @@ fn scalings_of_a_structure_are_fitted_per_block_and_assembled() {
     assert!(fit_scalings(&w, &mixed, None, &FitOptions::default()).is_err());
     assert!(fit_scalings(&w[..3], &d, None, &FitOptions::default()).is_err());
 }
+
+#[test]
+fn weighted_fit_measures_error_beyond_the_mu_allowance() {
+    let w = logspace(-2.0, 2.0, 41);
+    let z = [c64::new(-0.3, 0.0), c64::new(-3.0, 0.0)];
+    let p = [c64::new(-1.0, 0.0), c64::new(-10.0, 0.0)];
+    let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, 1.0, w)).collect();
+    let o = FitOptions { order: FitOrder::Fixed(1), ..FitOptions::default() };
+    // A flat μ curve gives no allowance: the same as the plain fit.
+    let plain = fit_magnitude(&w, &d, &o).unwrap();
+    let flat = dscale::fit_magnitude_weighted(&w, &d, &vec![0.7; w.len()], &o).unwrap();
+    assert!((plain.max_weighted_error - flat.max_weighted_error).abs() < 1e-6);
+    assert!((plain.max_log_error - plain.max_weighted_error).abs() < 1e-15);
+    // μ far below its peak away from ω = 1: the weighted error is at most the plain one,
+    // and each point's error minus its allowance is within the reported weighted error.
+    let mu: Vec<f64> = w.iter().map(|&w| 1.0 / (1.0 + (w.ln()).powi(2))).collect();
+    let f = dscale::fit_magnitude_weighted(&w, &d, &mu, &o).unwrap();
+    check_fit_is_stable_min_phase(&f);
+    assert!(f.max_weighted_error <= plain.max_weighted_error + 1e-9);
+    let peak = mu.iter().copied().fold(0.0_f64, f64::max);
+    for (k, &wk) in w.iter().enumerate() {
+        let e = (f.magnitude(wk).ln() - d[k].ln()).abs() - (peak / mu[k]).ln();
+        assert!(e <= f.max_weighted_error + 1e-9);
+    }
+    assert!(dscale::fit_magnitude_weighted(&w, &d, &mu[..3], &o).is_err());
+}

@@ -19,3 +19,9 @@ pub const POINTS_PER_DECADE: usize = 40;
 /// Samples of a `step(…, t_final: T)` response when `samples:` is not given: 501 points give
 /// metrics (rise, settling time by linear interpolation) to 0.2 % of `T`.
 pub const STEP_SAMPLES: usize = 501;
+
+/// `step(…, perturb: …)` simulates all `2^k` corners of the perturbation box for up to this
+/// many real atoms (256 responses), and only the all-+ and all-− corners beyond: the step
+/// metrics are not monotone in the parameters, so corners are the candidates, but their
+/// number grows exponentially.
+pub const PERTURB_MAX_ATOMS: usize = 8;

@@ -15,6 +15,10 @@
 //! diagram is closed with [`connect()`](statespace::interconnect::connect()) (MATLAB `connect`, μ-Tools
 //! `sysic`); its outputs are named after the interconnect's outputs (`z1`, or `z1(1)`, `z1(2)`
 //! for vector outputs) and its inputs after the input signals.
+//!
+//! When a block depends on uncertain atoms, the same diagram is also closed on the blocks'
+//! uncertainty models with [`uncertain::uconnect`], so the interconnection carries its
+//! `F_u(M, Δ)` (what `musyn` and `robstab` need) next to its nominal model.
 
 use std::collections::HashMap;
 
@@ -22,6 +26,7 @@ use faer::Mat;
 use statespace::Ss;
 use statespace::interconnect::{Sum, SumSign, connect};
 
+use super::umodel::UModel;
 use super::value::{Atom, Value, merge_atoms};
 use super::{Ctx, Failure, eval_expr};
 use crate::ast::{BinOp, Expr, ExprKind, Interconnect, SignalItemKind, UnOp};
@@ -33,6 +38,10 @@ struct Builder<'c, 'a> {
     inputs: Vec<String>,
     widths: HashMap<String, usize>,
     blocks: Vec<Ss>,
+    /// The blocks' uncertainty models (same order and names as `blocks`).
+    ublocks: Vec<uncertain::Uss>,
+    /// Why the uncertainty model of some block could not be formed.
+    model_err: Option<String>,
     sums: Vec<Sum>,
     memo: HashMap<String, Vec<String>>,
     atoms: Vec<Atom>,
@@ -107,10 +116,37 @@ impl Builder<'_, '_> {
     }
 
     /// Value of a non-signal operand (a system or a gain), as a model.
-    fn system(&mut self, e: &Expr) -> Result<Ss, Failure> {
+    fn system(&mut self, e: &Expr) -> Result<(Ss, Value), Failure> {
         let v = eval_expr(self.ctx, e)?;
         self.atoms = merge_atoms(&self.atoms, v.atoms());
-        v.as_ss("the operand").map_err(|m| Failure::new(e.span, m))
+        let g = v.as_ss("the operand").map_err(|m| Failure::new(e.span, m))?;
+        Ok((g, v))
+    }
+
+    /// Adds the uncertainty model of block `v` acting on `x` (`copies` times for a SISO
+    /// block on a vector), named as its nominal `block`.
+    fn push_model(&mut self, v: &Value, copies: usize, block: &Ss) {
+        if self.model_err.is_some() {
+            return;
+        }
+        let named = UModel::of(v)
+            .and_then(|m| m.to_uss())
+            .and_then(|u| {
+                if copies > 1 {
+                    uncertain::uappend(&vec![&u; copies]).map_err(|e| e.to_string())
+                } else {
+                    Ok(u)
+                }
+            })
+            .and_then(|u| {
+                u.with_input_names(block.input_names().iter().cloned())
+                    .and_then(|u| u.with_output_names(block.output_names().iter().cloned()))
+                    .map_err(|e| e.to_string())
+            });
+        match named {
+            Ok(u) => self.ublocks.push(u),
+            Err(e) => self.model_err = Some(e),
+        }
     }
 
     /// Pre-pass: input widths from the first system applied directly to an input.
@@ -122,7 +158,7 @@ impl Builder<'_, '_> {
                     && !self.is_signal(lhs)
                     && !self.widths.contains_key(&id.name)
                 {
-                    let g = self.system(lhs)?;
+                    let (g, _) = self.system(lhs)?;
                     self.widths.insert(id.name.clone(), g.ninputs().max(1));
                 }
                 self.infer_widths(lhs)?;
@@ -150,6 +186,7 @@ impl Builder<'_, '_> {
             .with_input_names(x.iter().cloned())
             .and_then(|g| g.with_output_names(out.iter().cloned()))
             .map_err(|e| Failure::new(crate::Span::default(), e.to_string()))?;
+        self.ublocks.push(uncertain::Uss::certain(block.clone()));
         self.blocks.push(block);
         Ok(out)
     }
@@ -193,7 +230,8 @@ impl Builder<'_, '_> {
             }
             ExprKind::Binary { op: BinOp::Mul, lhs, rhs } => {
                 let x = self.signal(rhs)?;
-                let g = self.system(lhs)?;
+                let (g, v) = self.system(lhs)?;
+                let copies = if g.ninputs() == 1 && g.noutputs() == 1 { x.len() } else { 1 };
                 let g = if g.ninputs() == 1 && g.noutputs() == 1 && x.len() > 1 {
                     // A SISO system acts on every channel.
                     let copies: Vec<&Ss> = std::iter::repeat_n(&g, x.len()).collect();
@@ -213,6 +251,7 @@ impl Builder<'_, '_> {
                     .with_input_names(x.iter().cloned())
                     .and_then(|g| g.with_output_names(out.iter().cloned()))
                     .map_err(|e| at(e.to_string()))?;
+                self.push_model(&v, copies, &block);
                 self.blocks.push(block);
                 out
             }
@@ -251,6 +290,8 @@ pub fn build(ctx: &Ctx<'_>, ic: &Interconnect) -> Result<Value, Failure> {
         inputs: Vec::new(),
         widths: HashMap::new(),
         blocks: Vec::new(),
+        ublocks: Vec::new(),
+        model_err: None,
         sums: Vec::new(),
         memo: HashMap::new(),
         atoms: Vec::new(),
@@ -318,9 +359,20 @@ pub fn build(ctx: &Ctx<'_>, ic: &Interconnect) -> Result<Value, Failure> {
         connect(&b.blocks, &b.sums, &ins, &outs)
     }
     .and_then(|s| s.with_input_names(input_channels.iter().cloned()))
-    .and_then(|s| s.with_output_names(out_names))
+    .and_then(|s| s.with_output_names(out_names.clone()))
     .map_err(|e| Failure::new(ic.span, format!("interconnect `{}`: {e}", ic.name.name)))?;
-    Ok(Value::with_atoms(Value::Ss(sys), b.atoms))
+    if b.atoms.is_empty() {
+        return Ok(Value::Ss(sys));
+    }
+    let model = match b.model_err.take() {
+        Some(e) => Err(e),
+        None => uncertain::uconnect(&b.ublocks, &b.sums, &ins, &outs)
+            .and_then(|u| u.with_input_names(input_channels.iter().cloned()))
+            .and_then(|u| u.with_output_names(out_names))
+            .map(UModel::Sys)
+            .map_err(|e| format!("interconnect `{}`: {e}", ic.name.name)),
+    };
+    Ok(Value::uncertain(Value::Ss(sys), b.atoms, model))
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 
 pub mod interconnect;
 pub mod load;
+pub mod umodel;
 pub mod value;
 
 use std::collections::HashMap;
@@ -258,14 +259,14 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 .filter_map(|n| a.named(n))
                 .fold(Vec::new(), |acc, v| value::merge_atoms(&acc, v.value.atoms()));
             let sys = Ss::new(am, bm, cm, dm).map_err(|e| Failure::new(a.span, e.to_string()))?;
-            Ok(Value::with_atoms(Value::Ss(sys), atoms))
+            Ok(Value::with_atoms(Value::Ss(sys), atoms, "`ss(…)` of uncertain matrices"))
         }
         "tf" => {
             let num = &a.req("num")?.value;
             match a.named("den") {
                 None => match num.nominal() {
                     Value::Real(m) => Tf::gain(m.as_ref())
-                        .map(|t| Value::with_atoms(Value::Tf(t), num.atoms().to_vec()))
+                        .map(|t| num.replace_nominal(Value::Tf(t)))
                         .map_err(|e| Failure::new(a.span, e.to_string())),
                     _ => Ok(num.clone()),
                 },
@@ -275,7 +276,7 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                     // A constant ratio is still a (static) transfer function.
                     match v.nominal() {
                         Value::Real(m) => Tf::gain(m.as_ref())
-                            .map(|t| Value::with_atoms(Value::Tf(t), v.atoms().to_vec()))
+                            .map(|t| v.replace_nominal(Value::Tf(t)))
                             .map_err(|e| Failure::new(a.span, e.to_string())),
                         _ => Ok(v),
                     }
@@ -357,7 +358,13 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 name: ctx.binding.to_owned(),
                 kind: AtomKind::Real { nominal, lower: nominal - half, upper: nominal + half },
             };
-            Ok(Value::with_atoms(Value::scalar(nominal), vec![atom]))
+            let model = uncertain::ureal(ctx.binding, nominal, uncertain::Range::PlusMinus(half))
+                .map(|u| umodel::UModel::Rational { num: vec![u], den: vec![1.0.into()] })
+                .map_err(|e| e.to_string());
+            if let Err(e) = &model {
+                return Err(Failure::new(a.span, format!("ureal: {e}")));
+            }
+            Ok(Value::uncertain(Value::scalar(nominal), vec![atom], model))
         }
         "ucomplex" => {
             let nominal = a.with("nominal", Value::as_complex)?;
@@ -380,7 +387,14 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 name: ctx.binding.to_owned(),
                 kind: AtomKind::Complex { nominal: z, radius },
             };
-            Ok(Value::with_atoms(Value::Complex(nominal), vec![atom]))
+            let model = if z.im == 0.0 {
+                uncertain::ucomplex(ctx.binding, z.re, radius)
+                    .map(|u| umodel::UModel::Rational { num: vec![u], den: vec![1.0.into()] })
+                    .map_err(|e| e.to_string())
+            } else {
+                Err(format!("ucomplex `{}`: the uncertainty model needs a real nominal value", ctx.binding))
+            };
+            Ok(Value::uncertain(Value::Complex(nominal), vec![atom], model))
         }
         "ultidyn" => {
             let rows = a.with("rows", Value::as_usize)?;
@@ -390,7 +404,10 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 name: ctx.binding.to_owned(),
                 kind: AtomKind::Dynamic { rows, cols, bound },
             };
-            Ok(Value::with_atoms(Value::Ss(Ss::gain(Mat::zeros(rows, cols))), vec![atom]))
+            let model = uncertain::ultidyn(ctx.binding, rows, cols, bound)
+                .map(umodel::UModel::Sys)
+                .map_err(|e| e.to_string());
+            Ok(Value::uncertain(Value::Ss(Ss::gain(Mat::zeros(rows, cols))), vec![atom], model))
         }
         other => Err(Failure::new(a.span, format!("`{other}` cannot be evaluated"))),
     }

@@ -12,8 +12,12 @@
 //! parallel for `+`, inverse for `/` and negative powers).
 //!
 //! Values that depend on uncertain atoms (`ureal`, `ucomplex`, `ultidyn`) are
-//! [`Value::Uncertain`]: the nominal value plus the atoms it depends on. Arithmetic works on
-//! the nominal values and keeps the union of the atoms.
+//! [`Value::Uncertain`]: the nominal value, the atoms it depends on, and its uncertainty model
+//! ([`UModel`]: an [`uncertain::Uss`], or an exact rational function of `s` with uncertain
+//! coefficients while everything is SISO). Arithmetic computes the nominal value as for
+//! certain values and, alongside, the model by LFT algebra; when the model cannot be formed
+//! (complex matrices, an improper intermediate, …) the value keeps the reason, and only the
+//! jobs that need the model (`robstab`, `musyn`, `step(…, perturb: …)`) report it.
 
 use faer::{Mat, c64};
 use statespace::Ss;
@@ -22,6 +26,7 @@ use statespace::interconnect::{self, FeedbackSign};
 use statespace::poly::Poly;
 use statespace::tf::Tf;
 
+use super::umodel::UModel;
 use crate::ast::BinOp;
 
 /// An uncertain atom, named after the binding that introduced it.
@@ -82,12 +87,14 @@ pub enum Value {
     Percents(Vec<f64>),
     /// A block structure for `mussv`.
     Blocks(Vec<dscale::Block>),
-    /// A value depending on uncertain atoms: its nominal value and the atoms.
+    /// A value depending on uncertain atoms: its nominal value, the atoms and the model.
     Uncertain {
         /// The value at the nominal point of every atom.
         nominal: Box<Value>,
         /// The atoms it depends on (no repeats).
         atoms: Vec<Atom>,
+        /// The uncertainty model, or why it could not be formed.
+        model: Box<VResult<UModel>>,
     },
     /// The result of a job that has no value in expressions (e.g. a step response).
     Opaque(&'static str),
@@ -140,13 +147,44 @@ impl Value {
         }
     }
 
-    /// Wraps `nominal` as depending on `atoms` (a certain value when `atoms` is empty).
-    pub fn with_atoms(nominal: Value, atoms: Vec<Atom>) -> Value {
+    /// Wraps `nominal` as depending on `atoms` with the uncertainty model `model` (a certain
+    /// value when `atoms` is empty).
+    pub fn uncertain(nominal: Value, atoms: Vec<Atom>, model: VResult<UModel>) -> Value {
         if atoms.is_empty() {
             nominal
         } else {
-            Value::Uncertain { nominal: Box::new(nominal.nominal().clone()), atoms }
+            Value::Uncertain {
+                nominal: Box::new(nominal.nominal().clone()),
+                atoms,
+                model: Box::new(model),
+            }
         }
+    }
+
+    /// Wraps `nominal` as depending on `atoms`, for operations the uncertainty model does not
+    /// follow (`what` names the operation in the model's failure).
+    pub fn with_atoms(nominal: Value, atoms: Vec<Atom>, what: &str) -> Value {
+        let why = format!("the uncertainty model does not follow {what}");
+        Value::uncertain(nominal, atoms, Err(why))
+    }
+
+    /// The same uncertain value (atoms and model) with another nominal value; `nominal` itself
+    /// for certain values.
+    pub fn replace_nominal(&self, nominal: Value) -> Value {
+        match self {
+            Value::Uncertain { atoms, model, .. } => {
+                Value::uncertain(nominal, atoms.clone(), model.as_ref().clone())
+            }
+            _ => nominal,
+        }
+    }
+
+    /// The uncertainty model as an uncertain system.
+    ///
+    /// # Errors
+    /// Why the model could not be formed, or the value is not a system or matrix.
+    pub fn as_uss(&self, what: &str) -> VResult<uncertain::Uss> {
+        UModel::of(self).and_then(|m| m.to_uss()).map_err(|e| format!("{what}: {e}"))
     }
 
     /// The value as a real matrix.
@@ -515,7 +553,8 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
     if matches!(l, Value::Uncertain { .. }) || matches!(r, Value::Uncertain { .. }) {
         let atoms = merge_atoms(l.atoms(), r.atoms());
         let v = binary(op, l.nominal(), r.nominal())?;
-        return Ok(Value::with_atoms(v, atoms));
+        let model = UModel::of(l).and_then(|a| UModel::binary(op, &a, &UModel::of(r)?));
+        return Ok(Value::uncertain(v, atoms, model));
     }
     match (l, r) {
         (Value::Real(a), Value::Real(b)) => real_binary(op, a, b),
@@ -540,8 +579,9 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
 /// `-v`.
 pub fn negate(v: &Value) -> VResult<Value> {
     match v {
-        Value::Uncertain { nominal, atoms } => {
-            Ok(Value::with_atoms(negate(nominal)?, atoms.clone()))
+        Value::Uncertain { nominal, atoms, model } => {
+            let m = model.as_ref().clone().and_then(|m| m.negate());
+            Ok(Value::uncertain(negate(nominal)?, atoms.clone(), m))
         }
         Value::Real(m) => Ok(Value::Real(-m)),
         Value::Complex(m) => Ok(Value::Complex(-m)),
@@ -554,8 +594,16 @@ pub fn negate(v: &Value) -> VResult<Value> {
 /// `v'`: the (conjugate) transpose; for systems the transposed transfer matrix `G(s)ᵀ`.
 pub fn transpose(v: &Value) -> VResult<Value> {
     match v {
-        Value::Uncertain { nominal, atoms } => {
-            Ok(Value::with_atoms(transpose(nominal)?, atoms.clone()))
+        Value::Uncertain { nominal, atoms, model } => {
+            let m = match model.as_ref() {
+                Ok(m @ UModel::Rational { .. }) => Ok(m.clone()),
+                Ok(UModel::Sys(u)) if u.ninputs() == 1 && u.noutputs() == 1 => {
+                    Ok(UModel::Sys(u.clone()))
+                }
+                Ok(_) => Err("the uncertainty model does not follow `'` of a MIMO value".into()),
+                Err(e) => Err(e.clone()),
+            };
+            Ok(Value::uncertain(transpose(nominal)?, atoms.clone(), m))
         }
         Value::Real(m) => Ok(Value::Real(m.transpose().to_owned())),
         Value::Complex(m) => Ok(Value::Complex(m.adjoint().to_owned())),
@@ -613,7 +661,23 @@ pub fn concat(rows: &[Vec<Value>]) -> VResult<Value> {
             .collect::<VResult<_>>()?;
         Value::Real(block_matrix(&mats, 0.0)?)
     };
-    Ok(Value::with_atoms(out, atoms))
+    if atoms.is_empty() {
+        return Ok(out);
+    }
+    Ok(Value::uncertain(out, atoms, concat_model(rows)))
+}
+
+/// The uncertainty model of `[v₁₁ v₁₂ …; v₂₁ …]` by LFT concatenation.
+fn concat_model(rows: &[Vec<Value>]) -> VResult<UModel> {
+    let mut row_models = Vec::new();
+    for row in rows {
+        let parts: Vec<uncertain::Uss> =
+            row.iter().map(|v| v.as_uss("a matrix entry")).collect::<VResult<_>>()?;
+        let refs: Vec<&uncertain::Uss> = parts.iter().collect();
+        row_models.push(uncertain::uhconcat(&refs).map_err(|e| e.to_string())?);
+    }
+    let refs: Vec<&uncertain::Uss> = row_models.iter().collect();
+    uncertain::uvconcat(&refs).map(UModel::Sys).map_err(|e| e.to_string())
 }
 
 fn block_matrix<T: Copy>(rows: &[Vec<Mat<T>>], zero: T) -> VResult<Mat<T>>
@@ -671,12 +735,21 @@ pub fn feedback(sys: &Value, k: &Value, positive: bool) -> VResult<Value> {
         let kg = kk.times(&g).map_err(|e| e.to_string())?;
         let den =
             if positive { one.minus(&kg) } else { one.plus(&kg) }.map_err(|e| e.to_string())?;
-        return Ok(Value::with_atoms(Value::Tf(tf_div(&g, &den)?), atoms));
+        let model = feedback_model(sys, k, positive, &atoms);
+        return Ok(Value::uncertain(Value::Tf(tf_div(&g, &den)?), atoms, model));
     }
     let g = sys.as_ss("`sys`")?;
     let kk = k.as_ss("`k`")?;
     let out = interconnect::feedback(&g, &kk, sign).map_err(|e| e.to_string())?;
-    Ok(Value::with_atoms(Value::Ss(out), atoms))
+    let model = feedback_model(sys, k, positive, &atoms);
+    Ok(Value::uncertain(Value::Ss(out), atoms, model))
+}
+
+fn feedback_model(sys: &Value, k: &Value, positive: bool, atoms: &[Atom]) -> VResult<UModel> {
+    if atoms.is_empty() {
+        return Err(String::new());
+    }
+    UModel::feedback(&UModel::of(sys)?, &UModel::of(k)?, positive)
 }
 
 #[cfg(test)]
@@ -765,7 +838,8 @@ mod tests {
             name: "a".into(),
             kind: AtomKind::Real { nominal: 2.0, lower: 1.0, upper: 3.0 },
         };
-        let u = Value::with_atoms(Value::scalar(2.0), vec![a]);
+        let model = UModel::of(&Value::scalar(2.0));
+        let u = Value::uncertain(Value::scalar(2.0), vec![a], model);
         let v = binary(BinOp::Mul, &u, &Value::scalar(3.0)).unwrap();
         assert_eq!(v.atoms().len(), 1);
         assert_eq!(v.as_f64("x").unwrap(), 6.0);

@@ -14,8 +14,8 @@ use statespace::Ss;
 use crate::eval::{CallArgs, Failure, Value};
 use crate::report::{
     GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, MuResult,
-    ReductionResult, RiccatiResult, SigmaCurve, SynthesisResult, SystemData, TimeResult, complex,
-    matrix,
+    PerturbedStep, ReductionResult, RiccatiResult, RobStabResult, SigmaCurve, SynthesisResult,
+    SystemData, TimeResult, WorstData, complex, matrix,
 };
 use crate::tol;
 
@@ -71,7 +71,7 @@ pub fn run_job(a: &CallArgs) -> Result<JobOutput, Failure> {
         "step" => step(a),
         "lsim" => lsim(a),
         "musyn" => Err(not_available(a, "μ-synthesis (`musyn`, D-K iteration)")),
-        "robstab" => Err(not_available(a, "robust stability analysis (`robstab`)")),
+        "robstab" => robstab(a),
         other => Err(Failure::new(a.span, format!("`{other}` is not a job"))),
     }
 }
@@ -305,6 +305,7 @@ fn step_result(
         overshoot: Vec::new(),
         settling_time: Vec::new(),
         final_value: Vec::new(),
+        perturbations: None,
     };
     for (j, r) in responses.iter().enumerate() {
         for i in 0..r.y.ncols() {
@@ -327,14 +328,155 @@ fn step_result(
     Ok(out)
 }
 
+/// The uncertainty model of argument `name`.
+fn uncertain_system(a: &CallArgs, name: &str) -> Result<uncertain::Uss, Failure> {
+    a.with(name, Value::as_uss).map_err(|f| {
+        let m = format!("{}: {}", a.builtin.name, f.message);
+        Failure { message: m, ..f }
+    })
+}
+
+fn robstab(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let u = uncertain_system(a, "sys")?;
+    let r = uncertain::robstab(&u, &uncertain::RobustOptions::default()).map_err(|e| fail(a, e))?;
+    let worst = r
+        .worst
+        .iter()
+        .map(|(name, v)| {
+            let d = match v {
+                uncertain::WorstValue::Real(x) => WorstData::Real(*x),
+                uncertain::WorstValue::Complex(z) => WorstData::Complex([z.re, z.im]),
+                uncertain::WorstValue::Dynamics { at_frequency: m, .. } => WorstData::Dynamics(
+                    (0..m.nrows())
+                        .map(|i| (0..m.ncols()).map(|j| [m[(i, j)].re, m[(i, j)].im]).collect())
+                        .collect(),
+                ),
+            };
+            (name.clone(), d)
+        })
+        .collect();
+    Ok(JobOutput {
+        value: Value::scalar(r.margin_lower),
+        result: JobResult::RobStab(RobStabResult {
+            margin_lower: r.margin_lower,
+            margin_upper: r.margin_upper,
+            critical_frequency: r.critical_frequency,
+            worst,
+            destabilizing_pole: r.destabilizing_pole.map(|z| [z.re, z.im]),
+            nominal_abscissa: r.nominal_abscissa,
+            omega: r.sweep.omega.clone(),
+            upper_curve: r.sweep.upper.clone(),
+            lower_curve: r.sweep.lower.clone(),
+        }),
+    })
+}
+
+/// The corners of a `p` % structural perturbation: for each corner, each real atom's value
+/// `nominal ± p/100·|nominal|` (or `± p/100` of the half-range for a zero nominal). All
+/// `2^k` sign patterns for `k ≤ tol::PERTURB_MAX_ATOMS` real atoms, else all-+ and all-−.
+fn corners(u: &uncertain::Uss, p: f64) -> Vec<Vec<(String, f64)>> {
+    let reals: Vec<(String, f64, f64)> = u
+        .atoms()
+        .iter()
+        .filter_map(|o| match o.atom.kind() {
+            uncertain::AtomKind::Real { nominal, lo, hi } => {
+                let step = if *nominal == 0.0 { (hi - lo) / 2.0 } else { nominal.abs() };
+                Some((o.atom.name().to_owned(), *nominal, step * p / 100.0))
+            }
+            _ => None,
+        })
+        .collect();
+    let k = reals.len();
+    let patterns: Vec<u64> = if k <= tol::PERTURB_MAX_ATOMS {
+        (0..1u64 << k).collect()
+    } else {
+        vec![0, u64::MAX]
+    };
+    patterns
+        .into_iter()
+        .map(|bits| {
+            reals
+                .iter()
+                .enumerate()
+                .map(|(i, (n, nom, d))| {
+                    let plus = (bits >> i.min(63)) & 1 == 1;
+                    (n.clone(), if plus { nom + d } else { nom - d })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Step responses at every corner of each perturbation; the worst corner (unstable first,
+/// then largest overshoot over the channels) is reported per perturbation.
+fn perturbed_steps(
+    a: &CallArgs,
+    u: &uncertain::Uss,
+    percents: &[f64],
+    grid: &[f64],
+) -> Result<Vec<PerturbedStep>, Failure> {
+    let mut out = Vec::with_capacity(percents.len());
+    for &p in percents {
+        let cs = if p == 0.0 { vec![Vec::new()] } else { corners(u, p) };
+        let mut best: Option<(f64, PerturbedStep)> = None;
+        for c in &cs {
+            let mut vals: Vec<(&str, uncertain::AtomValue)> =
+                c.iter().map(|(n, v)| (n.as_str(), uncertain::AtomValue::Real(*v))).collect();
+            for o in u.atoms() {
+                if !c.iter().any(|(n, _)| n == o.atom.name()) {
+                    vals.push((o.atom.name(), uncertain::AtomValue::Nominal));
+                }
+            }
+            let g = uncertain::usubs(u, &vals)
+                .and_then(|x| x.to_ss())
+                .map_err(|e| fail(a, format!("at {p}% perturbation: {e}")))?;
+            let stable = statespace::analysis::is_stable(&g).map_err(|e| fail(a, e))?;
+            let r = statespace::time::step(&g, Some(grid)).map_err(|e| fail(a, e))?;
+            let res = step_result(a, &g, &r)?;
+            let score = if stable {
+                res.overshoot.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max)
+            } else {
+                f64::INFINITY
+            };
+            if best.as_ref().is_none_or(|(s, _)| score > *s) {
+                let entry = PerturbedStep {
+                    percent: p,
+                    values: c.iter().cloned().collect(),
+                    corners: cs.len(),
+                    stable,
+                    y: res.y,
+                    rise_time: res.rise_time,
+                    overshoot: res.overshoot,
+                    settling_time: res.settling_time,
+                    final_value: res.final_value,
+                };
+                best = Some((score, entry));
+            }
+        }
+        if let Some((_, e)) = best {
+            out.push(e);
+        }
+    }
+    Ok(out)
+}
+
 fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
     let sys = &a.req("sys")?.value;
-    if a.named("perturb").is_some() && !sys.atoms().is_empty() {
-        return Err(not_available(
-            a,
-            "step responses at perturbed uncertain values (`perturb:` needs the uncertainty model)",
-        ));
-    }
+    let percents = match a.named("perturb").map(|v| &v.value) {
+        None => None,
+        Some(Value::Percents(p)) => Some(p.clone()),
+        Some(Value::Percent(p)) => Some(vec![*p]),
+        Some(v) => {
+            return Err(Failure::new(
+                a.req("perturb")?.span,
+                format!("`perturb` must be a list of percents, found {}", v.describe()),
+            ));
+        }
+    };
+    let model = match &percents {
+        Some(_) if !sys.atoms().is_empty() => Some(uncertain_system(a, "sys")?),
+        _ => None,
+    };
     let g = system(a, "sys")?;
     let t_final = a.opt("t_final", Value::as_f64)?;
     let samples = a.opt("samples", Value::as_usize)?;
@@ -357,7 +499,10 @@ fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
         }
     };
     let r = statespace::time::step(&g, grid.as_deref()).map_err(|e| fail(a, e))?;
-    let res = step_result(a, &g, &r)?;
+    let mut res = step_result(a, &g, &r)?;
+    if let (Some(p), Some(u)) = (&percents, &model) {
+        res.perturbations = Some(perturbed_steps(a, u, p, &res.t)?);
+    }
     Ok(JobOutput { result: JobResult::Time(res), value: Value::Opaque("step response") })
 }
 
@@ -390,6 +535,7 @@ fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
         overshoot: Vec::new(),
         settling_time: Vec::new(),
         final_value: Vec::new(),
+        perturbations: None,
     };
     for i in 0..r.y.ncols() {
         let y: Vec<f64> = (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect();

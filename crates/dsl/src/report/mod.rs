@@ -6,6 +6,8 @@
 //! `[re, im]`, and non-finite numbers (an infinite norm, an undefined settling time) `null`.
 //! The `cli` crate writes it (and renders Markdown and SVG from it); nothing here prints.
 
+use std::collections::BTreeMap;
+
 use faer::{MatRef, c64};
 use serde::Serialize;
 
@@ -137,6 +139,8 @@ pub enum JobResult {
     Synthesis(SynthesisResult),
     /// `step`, `lsim`.
     Time(TimeResult),
+    /// `robstab`.
+    RobStab(RobStabResult),
 }
 
 /// `hinfnorm`.
@@ -271,4 +275,68 @@ pub struct TimeResult {
     pub settling_time: Vec<f64>,
     /// Final value per channel: the DC gain of a stable system, else the last sample.
     pub final_value: Vec<f64>,
+    /// `step(…, perturb: […])` only: one response and metric set per perturbation (the
+    /// fields above are then the nominal response).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perturbations: Option<Vec<PerturbedStep>>,
+}
+
+/// The step response at one structural perturbation (see `docs/dsl.md`, `step`).
+#[derive(Clone, Debug, Serialize)]
+pub struct PerturbedStep {
+    /// The perturbation in percent of each parameter's nominal value.
+    pub percent: f64,
+    /// The worst corner: each real atom's value, in its own units, by name.
+    pub values: BTreeMap<String, f64>,
+    /// How many corners were simulated (`2^k` for `k ≤ 8` real atoms, else 2).
+    pub corners: usize,
+    /// `false` when the worst corner is unstable (its metrics then describe a divergence).
+    pub stable: bool,
+    /// One row of samples per channel (the times are the nominal response's `t`).
+    pub y: Vec<Vec<f64>>,
+    /// 10–90 % rise time per channel.
+    pub rise_time: Vec<f64>,
+    /// Overshoot in percent per channel.
+    pub overshoot: Vec<f64>,
+    /// 2 % settling time per channel.
+    pub settling_time: Vec<f64>,
+    /// Final value per channel.
+    pub final_value: Vec<f64>,
+}
+
+/// The destabilising value of one atom, in its own units.
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum WorstData {
+    /// A real parameter's value.
+    Real(f64),
+    /// A complex parameter's value `[re, im]`.
+    Complex(Complex),
+    /// Dynamics: `Δ(jω_c)` as a matrix of `[re, im]`.
+    Dynamics(Vec<Vec<Complex>>),
+}
+
+/// `robstab`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RobStabResult {
+    /// Lower bound on the margin, in units of the normalised uncertainty (1 = the stated
+    /// ranges): every perturbation smaller than this keeps the system stable (`null` = ∞).
+    pub margin_lower: f64,
+    /// Upper bound: a destabilising perturbation of this normalised size exists (`null`: none
+    /// found).
+    pub margin_upper: f64,
+    /// Frequency (rad/s) where the worst perturbation puts a pole on the imaginary axis.
+    pub critical_frequency: f64,
+    /// The destabilising value of each atom, by name, in its own units.
+    pub worst: BTreeMap<String, WorstData>,
+    /// The closed-loop pole on the stability boundary at the worst perturbation, if found.
+    pub destabilizing_pole: Option<Complex>,
+    /// Spectral abscissa of the nominal system.
+    pub nominal_abscissa: f64,
+    /// Frequencies of the μ curves (rad/s).
+    pub omega: Vec<f64>,
+    /// μ upper bound at each frequency.
+    pub upper_curve: Vec<f64>,
+    /// μ lower bound at each frequency.
+    pub lower_curve: Vec<f64>,
 }
