@@ -67,7 +67,10 @@ def main():
     lines = ["| problem | dkit (ms) | peer | peer (ms) | ratio dkit/peer |", "|---|---|---|---|---|"]
     for name, t_ours in ours.items():
         for peer, t_peer in theirs.get(name, {}).items():
-            lines.append(f"| {name} | {t_ours * 1e3:.3f} | {peer} | {t_peer * 1e3:.3f} | {t_ours / t_peer:.2f} |")
+            if t_ours is None:
+                lines.append(f"| {name} | failed (see stderr) | {peer} | {t_peer * 1e3:.3f} | — |")
+            else:
+                lines.append(f"| {name} | {t_ours * 1e3:.3f} | {peer} | {t_peer * 1e3:.3f} | {t_ours / t_peer:.2f} |")
     import platform
     import scipy
     import control

@@ -118,9 +118,16 @@ fn run(path: &str) -> Result<String, String> {
     order.sort_by_key(|(_, p)| key(p));
     let mut out = Vec::new();
     for (name, p) in order {
-        let t = time_problem(name, p)?;
+        // A solver failure on one problem is reported (stderr, and as `null` so the table
+        // shows it) instead of ending the run: every other comparison still lands.
         let k = serde_json::to_string(name).map_err(|e| e.to_string())?;
-        out.push(format!("{k}: {t:e}"));
+        match time_problem(name, p) {
+            Ok(t) => out.push(format!("{k}: {t:e}")),
+            Err(e) => {
+                eprintln!("bench_peers: {e}");
+                out.push(format!("{k}: null"));
+            }
+        }
     }
     Ok(format!("{{{}}}", out.join(", ")))
 }
