@@ -52,9 +52,14 @@ fn run_exits_0_when_every_job_succeeds_and_1_when_one_fails() {
     let (code, out, err) = dkit(&["run", "dsl-examples/primitives.mu", "--json", "--quiet"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.starts_with('{') && out.contains("\"name\": \"n\""), "{out}");
-    let (code, _, err) = dkit(&["run", "dsl-examples/joint_mixsyn.mu", "--quiet"]);
-    assert_eq!(code, 1, "musyn is not available yet");
-    assert!(err.contains("not available yet"), "{err}");
+    // A numerical failure of one job (an unstabilizable LQR problem) exits 1; its reason is
+    // reported.
+    let file = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("exit-lqr-fails.mu");
+    std::fs::write(&file, "let A = [1 0; 0 2]\nlet K = lqr(ss(A, [1; 0], eye(2), 0), eye(2), 1)\n")
+        .expect("write scratch file");
+    let (code, _, err) = dkit(&["run", file.to_str().expect("utf-8 path"), "--quiet"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("lqr: "), "{err}");
     assert_eq!(dkit(&["run", "tests/bad-input/025-ss-b-rows.mu"]).0, 1);
     assert_eq!(dkit(&["run"]).0, 2);
 }

@@ -62,6 +62,8 @@ fn result_fields(kind: &str) -> &'static [&'static str] {
         "hsvd" => &["hsv"],
         "balred" | "hankelmr" => &["system", "error_bound", "order", "hsv"],
         "hinfsyn" | "h2syn" => &["gamma", "controller", "closed_loop_norm", "history", "sigma"],
+        "musyn" => &["mu_peak", "controller", "closed_loop_norm", "history"],
+        "robstab" => &["margin_lower", "margin_upper", "critical_frequency", "worst"],
         "step" | "lsim" => {
             &["t", "y", "channels", "rise_time", "overshoot", "settling_time", "final_value"]
         }
@@ -188,31 +190,154 @@ fn primitives_runs_with_checked_values() {
 
 #[test]
 fn every_example_runs() {
-    for name in ["primitives", "norms", "riccati", "reduction", "time", "synthesis"] {
+    for name in ["primitives", "norms", "riccati", "reduction", "time", "synthesis", "robust"] {
         let (code, out, err) =
             dkit(&["run", &format!("dsl-examples/{name}.mu"), "--json", "--quiet"]);
         let r: Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{name}: {e}: {err}"));
         validate_schema(&r);
         assert_eq!(code, 0, "{name}: {err}");
     }
-    // The design contract: hinfsyn runs; musyn and robstab are not available yet, and the jobs
-    // that need musyn's controller are skipped.
-    let (code, out, _) = dkit(&["run", "dsl-examples/joint_mixsyn.mu", "--json", "--quiet"]);
-    assert_eq!(code, 1);
-    let r: Value = serde_json::from_str(&out).unwrap();
-    validate_schema(&r);
-    let kh = &job(&r, "Kh")["result"];
-    let (gamma, cl) = (f(&kh["gamma"]), f(&kh["closed_loop_norm"]));
-    assert!(cl <= gamma * (1.0 + 1e-6) && cl > 0.9 * gamma, "γ = {gamma}, ‖F_l‖∞ = {cl}");
-    assert!(job(&r, "Km")["error"].as_str().unwrap().starts_with("not available yet"));
-    for name in ["Kr", "rs", "st"] {
-        assert_eq!(job(&r, name)["error"], "skipped: depends on failed `Km`");
-    }
+    joint_mixsyn_design_runs(&r_joint());
     // The reduction example's measured error respects the balanced-truncation bound.
     let (_, out, _) = dkit(&["run", "dsl-examples/reduction.mu", "--json", "--quiet"]);
     let r: Value = serde_json::from_str(&out).unwrap();
     let e = f(&job(&r, "e")["result"]["norm"]);
     assert!(e <= f(&job(&r, "G2")["result"]["error_bound"]) * (1.0 + 1e-8));
+}
+
+fn r_joint() -> Value {
+    let (code, out, err) = dkit(&["run", "dsl-examples/joint_mixsyn.mu", "--json", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let r: Value = serde_json::from_str(&out).unwrap();
+    validate_schema(&r);
+    r
+}
+
+/// A dkit report system `{a, b, c, d}` as a model.
+fn ss_of(v: &Value) -> statespace::Ss {
+    let m = |k: &str| {
+        let rows = mat(&v[k]);
+        let (r, c) = (rows.len(), rows.first().map_or(0, Vec::len));
+        faer::Mat::from_fn(r, c, |i, j| rows[i][j])
+    };
+    let (a, b, c, d) = (m("a"), m("b"), m("c"), m("d"));
+    let n = a.nrows();
+    let b = if n == 0 { faer::Mat::zeros(0, d.ncols()) } else { b };
+    let c = if n == 0 { faer::Mat::zeros(d.nrows(), 0) } else { c };
+    statespace::Ss::new(a, b, c, d).unwrap()
+}
+
+/// The joint G = b/(s² + 10 s + a) at given parameter values.
+fn joint(a: f64, b: f64) -> statespace::Ss {
+    statespace::Ss::new(
+        faer::mat![[0.0, 1.0], [-a, -10.0]],
+        faer::mat![[0.0], [1.0]],
+        faer::mat![[b, 0.0]],
+        faer::mat![[0.0]],
+    )
+    .unwrap()
+}
+
+fn unit_feedback(g: &statespace::Ss, k: &statespace::Ss) -> statespace::Ss {
+    let l = statespace::interconnect::series(k, g).unwrap();
+    let one = statespace::Ss::gain(faer::mat![[1.0]]);
+    statespace::interconnect::feedback(&l, &one, statespace::interconnect::FeedbackSign::Negative)
+        .unwrap()
+}
+
+/// The design contract of issue 9, every job checked against computations made here with
+/// `statespace` on loops built independently of the DSL's uncertainty model.
+fn joint_mixsyn_design_runs(r: &Value) {
+    let kh = &job(r, "Kh")["result"];
+    let (gamma, cl) = (f(&kh["gamma"]), f(&kh["closed_loop_norm"]));
+    assert!(cl <= gamma * (1.0 + 1e-6) && cl > 0.9 * gamma, "γ = {gamma}, ‖F_l‖∞ = {cl}");
+
+    // musyn: μ with the full performance block bounds σ̄ of the nominal performance loop, the
+    // best iteration is the lowest peak, and the controller stabilizes every corner plant.
+    let km = &job(r, "Km")["result"];
+    let mu_peak = f(&km["mu_peak"]);
+    let hist = km["history"].as_array().unwrap();
+    assert!(!hist.is_empty() && hist.len() <= 6);
+    let best = hist.iter().map(|h| f(&h["mu_peak"])).fold(f64::INFINITY, f64::min);
+    assert!((best - mu_peak).abs() <= 1e-12 * mu_peak, "{best} vs {mu_peak}");
+    let cln = f(&km["closed_loop_norm"]);
+    assert!(cln > 0.0 && cln <= mu_peak * 1.01, "‖F_l‖∞ = {cln}, μ = {mu_peak}");
+    let k = ss_of(&km["controller"]);
+    for (a, b) in [(0.85, 0.85), (0.85, 1.15), (1.15, 0.85), (1.15, 1.15)] {
+        let cl = unit_feedback(&joint(a / 16.0, 1.2 * b), &k);
+        assert!(statespace::analysis::is_stable(&cl).unwrap(), "corner ({a}, {b})");
+    }
+
+    // robstab of the reduced loop: instability needs a·d_K(0) + b·n_K(0) = 0, i.e. a = b = 0,
+    // 1/0.15 ranges away; a perturbation 1 % smaller keeps every sampled plant stable.
+    let kr = ss_of(&job(r, "Kr")["result"]["system"]);
+    let rs = &job(r, "rs")["result"];
+    let (lo, hi) = (f(&rs["margin_lower"]), f(&rs["margin_upper"]));
+    assert!(lo <= hi * (1.0 + 1e-9) && (hi - 1.0 / 0.15).abs() < 1e-6, "[{lo}, {hi}]");
+    assert!(f(&rs["critical_frequency"]).abs() < 1e-6);
+    assert!(f(&rs["worst"]["a"]).abs() < 1e-9 && f(&rs["worst"]["b"]).abs() < 1e-9);
+    let s = 0.99 * lo * 0.15;
+    for (da, db) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (0.3, -0.7)] {
+        let cl = unit_feedback(&joint((1.0 + s * da) / 16.0, 1.2 * (1.0 + s * db)), &kr);
+        assert!(statespace::analysis::is_stable(&cl).unwrap(), "δ = ({da}, {db})·{s}");
+    }
+
+    // step(…, perturb:): per percentage, the reported corner is the one of largest overshoot
+    // among the four, with the metrics of that plant.
+    let st = &job(r, "st")["result"];
+    let t: Vec<f64> = st["t"].as_array().unwrap().iter().map(f).collect();
+    let ps = st["perturbations"].as_array().unwrap();
+    let pcts: Vec<f64> = ps.iter().map(|p| f(&p["percent"])).collect();
+    assert_eq!(pcts, [0.0, 5.0, 10.0, 15.0]);
+    // 0 %: the nominal plant, realized through the uncertainty model (same response up to
+    // rounding of the realization).
+    let (o0, o) = (f(&ps[0]["overshoot"][0]), f(&st["overshoot"][0]));
+    assert!((o0 - o).abs() < 1e-6 * o.abs().max(1.0), "{o0} vs {o}");
+    for p in &ps[1..] {
+        let q = f(&p["percent"]) / 100.0;
+        let mut worst = (f64::NEG_INFINITY, 0.0, 0.0);
+        for (sa, sb) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+            let (a, b) = ((1.0 + sa * q) / 16.0, 1.2 * (1.0 + sb * q));
+            let cl = unit_feedback(&joint(a, b), &k);
+            let y = statespace::time::step(&cl, Some(&t)).unwrap();
+            let y: Vec<f64> = (0..t.len()).map(|i| y[0].y[(i, 0)]).collect();
+            let fv = statespace::analysis::dcgain(&cl).ok().map(|d| d[(0, 0)]);
+            let opts = statespace::time::StepInfoOptions { final_value: fv, ..Default::default() };
+            let info = statespace::time::stepinfo(&t, &y, &opts).unwrap();
+            if info.overshoot > worst.0 {
+                worst = (info.overshoot, a, b);
+            }
+        }
+        let o = f(&p["overshoot"][0]);
+        assert!((o - worst.0).abs() < 1e-6 * worst.0.abs().max(1.0), "{o} vs {worst:?}");
+        assert!((f(&p["values"]["a"]) - worst.1).abs() < 1e-14);
+        assert!((f(&p["values"]["b"]) - worst.2).abs() < 1e-14);
+    }
+}
+
+#[test]
+fn robust_example_matches_closed_forms() {
+    let (code, out, err) = dkit(&["run", "dsl-examples/robust.mu", "--json", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let r: Value = serde_json::from_str(&out).unwrap();
+    validate_schema(&r);
+    // k/(s+1)³ with unit feedback: (s+1)³ + k = 0 has roots on jω at ω = √3, k = 8, which is
+    // 2 ranges (±2) from the nominal 4.
+    let rs = &job(&r, "rs")["result"];
+    assert!((f(&rs["margin_upper"]) - 2.0).abs() < 1e-6);
+    assert!(f(&rs["margin_lower"]) <= f(&rs["margin_upper"]) * (1.0 + 1e-9));
+    assert!(f(&rs["margin_lower"]) > 2.0 * (1.0 - 1e-3));
+    assert!((f(&rs["critical_frequency"]) - 3f64.sqrt()).abs() < 1e-6);
+    assert!((f(&rs["worst"]["k"]) - 8.0).abs() < 1e-6);
+    // ωn²/(s² + c s + ωn²): overshoot e^{−πζ/√(1−ζ²)}, worst at the smallest damping; 25 % of
+    // c = 1.6 is c = 1.2, ζ = 0.3.
+    let st = &job(&r, "st")["result"];
+    let os = |z: f64| 100.0 * (-std::f64::consts::PI * z / (1.0 - z * z).sqrt()).exp();
+    let ps = st["perturbations"].as_array().unwrap();
+    assert!((f(&ps[0]["overshoot"][0]) - os(0.4)).abs() < 1e-3 * os(0.4));
+    assert!((f(&ps[1]["values"]["c"]) - 1.2).abs() < 1e-14);
+    assert_eq!(f(&ps[1]["corners"]), 2.0);
+    assert!((f(&ps[1]["overshoot"][0]) - os(0.3)).abs() < 1e-3 * os(0.3));
 }
 
 /// Tag balance of an XML document, loosely: every `<x …>` closed by `</x>`, or self-closed.

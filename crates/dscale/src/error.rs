@@ -79,7 +79,9 @@ pub enum DscaleError {
     },
     /// The spectral factor of a fitted |D(jω)|² has a root on the imaginary axis (the fit
     /// touches zero or infinity), so D or D⁻¹ would not be stable.
-    #[error("D-scale fit of order {order}: spectral factor has a root on the imaginary axis at {root}")]
+    #[error(
+        "D-scale fit of order {order}: spectral factor has a root on the imaginary axis at {root}"
+    )]
     FitAxisRoot {
         /// Order of the fit.
         order: usize,

@@ -53,6 +53,7 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
     let mut synth = Vec::new();
     let mut mu = Vec::new();
     let mut red = Vec::new();
+    let mut robust = Vec::new();
     for j in &report.jobs {
         let Some(r) = &j.result else { continue };
         match r {
@@ -89,12 +90,55 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
                         g(&t.final_value)
                     ));
                 }
+                for p in t.perturbations.iter().flatten() {
+                    for (k, ch) in t.channels.iter().enumerate() {
+                        let g = |v: &[f64]| v.get(k).map_or("—".to_owned(), |x| num(*x));
+                        steps.push(format!(
+                            "| `{}` at {}% (worst of {}{}) | {ch} | {} | {} | {} | {} |",
+                            j.name,
+                            num(p.percent),
+                            p.corners,
+                            if p.stable { "" } else { ", unstable" },
+                            g(&p.rise_time),
+                            g(&p.overshoot),
+                            g(&p.settling_time),
+                            g(&p.final_value)
+                        ));
+                    }
+                }
             }
+            JobResult::RobStab(r) => robust.push(format!(
+                "| `{}` | {} | {} | {} | {} |",
+                j.name,
+                num(r.margin_lower),
+                num(r.margin_upper),
+                num(r.critical_frequency),
+                r.worst
+                    .iter()
+                    .map(|(n, v)| match v {
+                        dsl::report::WorstData::Real(x) => format!("{n} = {}", num(*x)),
+                        dsl::report::WorstData::Complex([re, im]) => {
+                            format!("{n} = {} + {}j", num(*re), num(*im))
+                        }
+                        dsl::report::WorstData::Dynamics(_) => format!("{n}: dynamics"),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
             JobResult::Synthesis(s) => synth.push(format!(
                 "| `{}` | {} | {} | {} | {} |",
                 j.name,
                 j.kind,
                 num(s.gamma),
+                num(s.closed_loop_norm),
+                s.controller.a.len()
+            )),
+            JobResult::Musyn(s) => synth.push(format!(
+                "| `{}` | {} (μ peak, {} iterations) | {} | {} | {} |",
+                j.name,
+                j.kind,
+                s.history.len(),
+                num(s.mu_peak),
                 num(s.closed_loop_norm),
                 s.controller.a.len()
             )),
@@ -139,7 +183,7 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
     section(
         &mut o,
         "Synthesis",
-        "| job | kind | γ | closed-loop ‖·‖∞ | controller states |\n| --- | --- | --- | --- | --- |",
+        "| job | kind | γ or μ peak | closed-loop ‖·‖∞ | controller states |\n| --- | --- | --- | --- | --- |",
         synth,
     );
     section(
@@ -147,6 +191,12 @@ pub fn render(report: &Report, plots: &[(String, String)]) -> String {
         "Structured singular value",
         "| job | μ lower | μ upper | peak frequency (rad/s) |\n| --- | --- | --- | --- |",
         mu,
+    );
+    section(
+        &mut o,
+        "Robust stability",
+        "| job | margin lower | margin upper | critical frequency (rad/s) | destabilising values |\n| --- | --- | --- | --- | --- |",
+        robust,
     );
     section(
         &mut o,

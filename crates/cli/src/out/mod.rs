@@ -63,7 +63,38 @@ pub fn plots(report: &Report) -> Vec<(String, String, String)> {
                         y: y.clone(),
                         dashed: false,
                     })
+                    .chain(t.perturbations.iter().flatten().filter(|p| p.percent != 0.0).flat_map(
+                        |p| {
+                            t.channels.iter().zip(&p.y).map(move |(c, y)| Series {
+                                label: format!("{c} at {}%", md::num(p.percent)),
+                                x: t.t.clone(),
+                                y: y.clone(),
+                                dashed: true,
+                            })
+                        },
+                    ))
                     .collect(),
+            }),
+            JobResult::RobStab(r) => Some(Plot {
+                title: format!("{} — μ bounds (margin ≥ {})", j.name, md::num(r.margin_lower)),
+                x_label: "frequency (rad/s)".into(),
+                y_label: "μ".into(),
+                x_scale: Scale::Log,
+                y_scale: Scale::Linear,
+                series: vec![
+                    Series {
+                        label: "upper".into(),
+                        x: r.omega.clone(),
+                        y: r.upper_curve.clone(),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "lower".into(),
+                        x: r.omega.clone(),
+                        y: r.lower_curve.clone(),
+                        dashed: true,
+                    },
+                ],
             }),
             JobResult::Hinf(h) => sigma_plot(
                 format!("{} — singular values (‖G‖∞ = {})", j.name, md::num(h.norm)),

@@ -797,7 +797,7 @@ impl Checker {
                         if let ExprKind::Percent(p) = e.kind
                             && !(0.0..=100.0).contains(&p)
                         {
-                            self.err(e.span, format!("perturbations are percents of the stated range, between 0% and 100%, found {p}%"));
+                            self.err(e.span, format!("perturbations are percents of each parameter's nominal value, between 0% and 100%, found {p}%"));
                         }
                     }
                 }

@@ -369,7 +369,7 @@ pub fn build(ctx: &Ctx<'_>, ic: &Interconnect) -> Result<Value, Failure> {
         None => uncertain::uconnect(&b.ublocks, &b.sums, &ins, &outs)
             .and_then(|u| u.with_input_names(input_channels.iter().cloned()))
             .and_then(|u| u.with_output_names(out_names))
-            .map(UModel::Sys)
+            .map(UModel::from)
             .map_err(|e| format!("interconnect `{}`: {e}", ic.name.name)),
     };
     Ok(Value::uncertain(Value::Ss(sys), b.atoms, model))

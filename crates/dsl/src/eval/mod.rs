@@ -392,7 +392,10 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                     .map(|u| umodel::UModel::Rational { num: vec![u], den: vec![1.0.into()] })
                     .map_err(|e| e.to_string())
             } else {
-                Err(format!("ucomplex `{}`: the uncertainty model needs a real nominal value", ctx.binding))
+                Err(format!(
+                    "ucomplex `{}`: the uncertainty model needs a real nominal value",
+                    ctx.binding
+                ))
             };
             Ok(Value::uncertain(Value::Complex(nominal), vec![atom], model))
         }
@@ -405,7 +408,7 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 kind: AtomKind::Dynamic { rows, cols, bound },
             };
             let model = uncertain::ultidyn(ctx.binding, rows, cols, bound)
-                .map(umodel::UModel::Sys)
+                .map(umodel::UModel::from)
                 .map_err(|e| e.to_string());
             Ok(Value::uncertain(Value::Ss(Ss::gain(Mat::zeros(rows, cols))), vec![atom], model))
         }

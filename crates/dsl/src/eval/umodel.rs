@@ -30,7 +30,13 @@ pub enum UModel {
         den: Vec<Uss>,
     },
     /// A general uncertain system or matrix.
-    Sys(Uss),
+    Sys(Box<Uss>),
+}
+
+impl From<Uss> for UModel {
+    fn from(u: Uss) -> UModel {
+        UModel::Sys(Box::new(u))
+    }
 }
 
 fn err(e: impl std::fmt::Display) -> String {
@@ -126,12 +132,12 @@ impl UModel {
             Value::Real(m) if m.nrows() == 1 && m.ncols() == 1 => {
                 Ok(UModel::Rational { num: vec![Uss::from(m[(0, 0)])], den: vec![Uss::from(1.0)] })
             }
-            Value::Real(m) => Ok(UModel::Sys(Uss::constant(m.clone()))),
+            Value::Real(m) => Ok(UModel::from(Uss::constant(m.clone()))),
             Value::Tf(t) if t.is_siso() => {
                 let (n, d) = (t.num(0, 0).map_err(err)?, t.den(0, 0).map_err(err)?);
                 Ok(UModel::Rational { num: certain_poly(n), den: certain_poly(d) })
             }
-            Value::Tf(_) | Value::Ss(_) => Ok(UModel::Sys(Uss::certain(v.as_ss("the operand")?))),
+            Value::Tf(_) | Value::Ss(_) => Ok(UModel::from(Uss::certain(v.as_ss("the operand")?))),
             v => Err(format!("{} cannot be combined with uncertain values", v.describe())),
         }
     }
@@ -143,7 +149,7 @@ impl UModel {
     /// [`uncertain::utf`].
     pub fn to_uss(&self) -> VResult<Uss> {
         match self {
-            UModel::Sys(u) => Ok(u.clone()),
+            UModel::Sys(u) => Ok(u.as_ref().clone()),
             UModel::Rational { num, den } => {
                 let (num, den) = (trim(num.clone()), trim(den.clone()));
                 if num.len() > den.len() {
@@ -164,17 +170,15 @@ impl UModel {
     /// # Errors
     /// Sizes that do not fit, improper intermediate results, or non-integer powers.
     pub fn binary(op: BinOp, l: &UModel, r: &UModel) -> VResult<UModel> {
-        if let (
-            UModel::Rational { num: ln, den: ld },
-            UModel::Rational { num: rn, den: rd },
-        ) = (l, r)
+        if let (UModel::Rational { num: ln, den: ld }, UModel::Rational { num: rn, den: rd }) =
+            (l, r)
         {
             return rational_binary(op, (ln, ld), (rn, rd), r);
         }
         let a = l.to_uss()?;
         if op == BinOp::Pow {
             let k = r.integer_exponent()?;
-            return Ok(UModel::Sys(uss_pow(&a, k)?));
+            return Ok(UModel::from(uss_pow(&a, k)?));
         }
         let b = r.to_uss()?;
         let scalar = |u: &Uss| u.noutputs() == 1 && u.ninputs() == 1;
@@ -193,7 +197,7 @@ impl UModel {
             BinOp::Div => b.inverse().and_then(|bi| a.times(&bi)),
             BinOp::Pow => return Err("internal error: unexpected power".into()),
         };
-        out.map(UModel::Sys).map_err(err)
+        out.map(UModel::from).map_err(err)
     }
 
     /// `-m`.
@@ -205,7 +209,7 @@ impl UModel {
             UModel::Rational { num, den } => {
                 Ok(UModel::Rational { num: poly_scale(num, -1.0)?, den: den.clone() })
             }
-            UModel::Sys(u) => u.neg().map(UModel::Sys).map_err(err),
+            UModel::Sys(u) => u.neg().map(UModel::from).map_err(err),
         }
     }
 
@@ -227,7 +231,7 @@ impl UModel {
             return Ok(UModel::Rational { num, den });
         }
         let sign = if positive { FeedbackSign::Positive } else { FeedbackSign::Negative };
-        uncertain::feedback(&g.to_uss()?, &k.to_uss()?, sign).map(UModel::Sys).map_err(err)
+        uncertain::feedback(&g.to_uss()?, &k.to_uss()?, sign).map(UModel::from).map_err(err)
     }
 
     /// The model as an integer exponent (certain scalar).
@@ -274,14 +278,22 @@ fn uss_pow(a: &Uss, k: i64) -> VResult<Uss> {
 
 type Ratio<'a> = (&'a [Uss], &'a [Uss]);
 
-fn rational_binary(op: BinOp, (ln, ld): Ratio<'_>, (rn, rd): Ratio<'_>, r: &UModel) -> VResult<UModel> {
+fn rational_binary(
+    op: BinOp,
+    (ln, ld): Ratio<'_>,
+    (rn, rd): Ratio<'_>,
+    r: &UModel,
+) -> VResult<UModel> {
     let rat = |num: Vec<Uss>, den: Vec<Uss>| -> VResult<UModel> {
         // Keep a certain constant denominator at 1 so sums do not grow its degree.
         if den.len() == 1
             && let Some(d) = const_value(&den[0])
             && d != 0.0
         {
-            return Ok(UModel::Rational { num: poly_scale(&num, 1.0 / d)?, den: vec![Uss::from(1.0)] });
+            return Ok(UModel::Rational {
+                num: poly_scale(&num, 1.0 / d)?,
+                den: vec![Uss::from(1.0)],
+            });
         }
         if den.iter().all(|c| is_const(c, 0.0)) {
             return Err("division by a zero transfer function".into());
@@ -291,7 +303,12 @@ fn rational_binary(op: BinOp, (ln, ld): Ratio<'_>, (rn, rd): Ratio<'_>, r: &UMod
     match op {
         BinOp::Add | BinOp::Sub => {
             let sign = if op == BinOp::Add { 1.0 } else { -1.0 };
-            if ld == rd || (ld.len() == 1 && rd.len() == 1 && is_const(&ld[0], 1.0) && is_const(&rd[0], 1.0)) {
+            if ld == rd
+                || (ld.len() == 1
+                    && rd.len() == 1
+                    && is_const(&ld[0], 1.0)
+                    && is_const(&rd[0], 1.0))
+            {
                 return rat(poly_add(ln, rn, sign)?, ld.to_vec());
             }
             let num = poly_add(&poly_mul(ln, rd)?, &poly_mul(rn, ld)?, sign)?;
@@ -342,8 +359,10 @@ mod tests {
         };
         let s = UModel::of(&Value::Tf(Tf::s())).unwrap();
         let s2 = UModel::binary(BinOp::Pow, &s, &UModel::of(&Value::scalar(2.0)).unwrap()).unwrap();
-        let ten_s = UModel::binary(BinOp::Mul, &UModel::of(&Value::scalar(10.0)).unwrap(), &s).unwrap();
-        let den = UModel::binary(BinOp::Add, &UModel::binary(BinOp::Add, &s2, &ten_s).unwrap(), &a).unwrap();
+        let ten_s =
+            UModel::binary(BinOp::Mul, &UModel::of(&Value::scalar(10.0)).unwrap(), &s).unwrap();
+        let den = UModel::binary(BinOp::Add, &UModel::binary(BinOp::Add, &s2, &ten_s).unwrap(), &a)
+            .unwrap();
         let g = UModel::binary(BinOp::Div, &b, &den).unwrap().to_uss().unwrap();
         assert_eq!((g.nstates(), g.atoms().len()), (2, 2));
         for (da, db, w) in [(1.0, -1.0, 0.3), (-0.5, 0.25, 2.0), (0.0, 0.0, 0.0)] {
@@ -373,13 +392,15 @@ mod tests {
         let sa = UModel::binary(BinOp::Add, &s, &a).unwrap();
         assert!(sa.to_uss().unwrap_err().contains("improper"));
         // a · K with a state-space K goes through the LFT algebra.
-        let k = Value::Ss(statespace::Ss::new(
-            faer::mat![[-1.0]],
-            faer::mat![[1.0]],
-            faer::mat![[1.0]],
-            faer::mat![[0.0]],
-        )
-        .unwrap());
+        let k = Value::Ss(
+            statespace::Ss::new(
+                faer::mat![[-1.0]],
+                faer::mat![[1.0]],
+                faer::mat![[1.0]],
+                faer::mat![[0.0]],
+            )
+            .unwrap(),
+        );
         let ak = UModel::binary(BinOp::Mul, &a, &UModel::of(&k).unwrap()).unwrap();
         let UModel::Sys(u) = &ak else { panic!("{ak:?}") };
         assert!((at(u, &[("a", AtomValue::Real(2.5))], 0.0).re - 2.5).abs() < 1e-12);

@@ -677,7 +677,7 @@ fn concat_model(rows: &[Vec<Value>]) -> VResult<UModel> {
         row_models.push(uncertain::uhconcat(&refs).map_err(|e| e.to_string())?);
     }
     let refs: Vec<&uncertain::Uss> = row_models.iter().collect();
-    uncertain::uvconcat(&refs).map(UModel::Sys).map_err(|e| e.to_string())
+    uncertain::uvconcat(&refs).map(UModel::from).map_err(|e| e.to_string())
 }
 
 fn block_matrix<T: Copy>(rows: &[Vec<Mat<T>>], zero: T) -> VResult<Mat<T>>

@@ -2,11 +2,11 @@
 //! and the job's value for later bindings.
 //!
 //! Solver errors become a [`Failure`] at the job's call span carrying the solver's own
-//! message (`care: the Hamiltonian has 2 eigenvalues on the imaginary axis …`). Jobs whose
-//! solver is not part of dkit yet fail with "not available yet: …" — never a fake result.
+//! message (`care: the Hamiltonian has 2 eigenvalues on the imaginary axis …`).
 //! Jobs on uncertain values (built from `ureal`/`ucomplex`/`ultidyn`) run on the nominal
 //! value, as MATLAB does for `hinfnorm(uss)`, except those that need the uncertainty model
-//! itself (`robstab`, `musyn`, `step(…, perturb: …)`).
+//! itself (`robstab`, `musyn`, `step(…, perturb: …)`), which use the value's
+//! [`uncertain::Uss`] (see [`crate::eval::umodel`]).
 
 use faer::Mat;
 use statespace::Ss;
@@ -14,8 +14,8 @@ use statespace::Ss;
 use crate::eval::{CallArgs, Failure, Value};
 use crate::report::{
     GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, MuResult,
-    PerturbedStep, ReductionResult, RiccatiResult, RobStabResult, SigmaCurve, SynthesisResult,
-    SystemData, TimeResult, WorstData, complex, matrix,
+    MusynIteration, MusynResult, PerturbedStep, ReductionResult, RiccatiResult, RobStabResult,
+    SigmaCurve, SynthesisResult, SystemData, TimeResult, WorstData, complex, matrix,
 };
 use crate::tol;
 
@@ -30,11 +30,6 @@ pub struct JobOutput {
 
 fn fail(a: &CallArgs, e: impl std::fmt::Display) -> Failure {
     Failure::new(a.span, format!("{}: {e}", a.builtin.name))
-}
-
-fn not_available(a: &CallArgs, what: &str) -> Failure {
-    Failure::new(a.span, format!("not available yet: {what}"))
-        .hint("this job is checked but dkit cannot run it in this build; the other jobs still run")
 }
 
 /// The system argument `name` (nominal value for uncertain systems).
@@ -56,7 +51,7 @@ fn sigma_curve(sys: &Ss) -> Result<SigmaCurve, String> {
 /// Runs the job of `a.builtin`.
 ///
 /// # Errors
-/// The solver's reason at the call span, or "not available yet".
+/// The solver's reason at the call span.
 pub fn run_job(a: &CallArgs) -> Result<JobOutput, Failure> {
     match a.builtin.name {
         "hinfnorm" => hinfnorm(a),
@@ -70,7 +65,7 @@ pub fn run_job(a: &CallArgs) -> Result<JobOutput, Failure> {
         "hinfsyn" | "h2syn" => synthesis(a),
         "step" => step(a),
         "lsim" => lsim(a),
-        "musyn" => Err(not_available(a, "μ-synthesis (`musyn`, D-K iteration)")),
+        "musyn" => musyn(a),
         "robstab" => robstab(a),
         other => Err(Failure::new(a.span, format!("`{other}` is not a job"))),
     }
@@ -286,14 +281,84 @@ fn synthesis(a: &CallArgs) -> Result<JobOutput, Failure> {
     })
 }
 
+/// μ-synthesis on an uncertain plant: its Δ channels pulled out with `lftdata`, the
+/// uncertainty blocks completed by a full performance block (#w × #z), D-K iteration.
+fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let u = uncertain_system(a, "plant")?;
+    let nmeas = a.with("nmeas", Value::as_usize)?;
+    let ncon = a.with("ncon", Value::as_usize)?;
+    let max_iter = a.opt("max_iter", Value::as_usize)?;
+    let (nz, nw) = (u.noutputs().checked_sub(nmeas), u.ninputs().checked_sub(ncon));
+    let (Some(nz), Some(nw)) = (nz.filter(|&z| z > 0), nw.filter(|&w| w > 0)) else {
+        return Err(Failure::new(
+            a.span,
+            format!(
+                "musyn: the plant has {} outputs and {} inputs: it needs performance channels beyond nmeas = {nmeas} and ncon = {ncon}",
+                u.noutputs(),
+                u.ninputs()
+            ),
+        ));
+    };
+    let data = uncertain::lftdata(&u).map_err(|e| fail(a, e))?;
+    let mut blocks = data.structure.blocks().to_vec();
+    blocks.push(dscale::Block::Full { rows: nw, cols: nz });
+    let structure = dscale::BlockStructure::new(blocks).map_err(|e| fail(a, e))?;
+    let prob = synth::MusynProblem { plant: &data.m, structure: &structure, nmeas, ncon };
+    let mut opts = synth::MusynOptions::default();
+    if let Some(k) = max_iter {
+        opts.max_iter = k;
+    }
+    let sol = synth::musyn(&prob, &opts).map_err(|e| fail(a, e))?;
+    // The nominal performance loop w → z: Δ = 0 drops the Δ channels of F_l(M, K).
+    let (r, c) = (u.delta_rows(), u.delta_cols());
+    let outs: Vec<usize> = (c..c + nz).collect();
+    let ins: Vec<usize> = (r..r + nw).collect();
+    let nominal_loop =
+        statespace::interconnect::select(&sol.closed_loop, &outs, &ins).map_err(|e| fail(a, e))?;
+    let cl =
+        statespace::norm::hinfnorm(&nominal_loop, tol::HINF_REL_TOL).map_err(|e| fail(a, e))?;
+    let best = sol.history.iter().find(|h| h.iteration == sol.best_iteration);
+    Ok(JobOutput {
+        result: JobResult::Musyn(MusynResult {
+            mu_peak: sol.mu_peak,
+            mu_peak_frequency: sol.mu_peak_frequency,
+            controller: SystemData::of(&sol.controller),
+            closed_loop_norm: cl.norm,
+            history: sol
+                .history
+                .iter()
+                .map(|h| MusynIteration {
+                    iteration: h.iteration,
+                    gamma: h.gamma,
+                    mu_peak: h.mu_peak,
+                    mu_peak_frequency: h.mu_peak_frequency,
+                    fit_orders: h.fit_orders.clone(),
+                    controller_order: h.controller_order,
+                })
+                .collect(),
+            best_iteration: sol.best_iteration,
+            converged: sol.converged,
+            stop: format!("{:?}", sol.stop),
+            robust_performance_margin: sol.robust_performance_margin,
+            structure: structure.blocks().iter().map(ToString::to_string).collect(),
+            omega: sol.omega.clone(),
+            mu_curve: best.map(|h| h.mu_curve.clone()).unwrap_or_default(),
+        }),
+        value: Value::Ss(sol.controller),
+    })
+}
+
 /// Per-channel metrics of step responses (one response per input).
 fn step_result(
     a: &CallArgs,
     g: &Ss,
     responses: &[statespace::time::TimeResponse],
 ) -> Result<TimeResult, Failure> {
+    // A stable loop whose DC gain is singular to working precision (a near pole-zero
+    // cancellation at s = 0, e.g. an integrating weight in the controller) falls back to the
+    // last sample, as an unstable one does.
     let dc = if statespace::analysis::is_stable(g).map_err(|e| fail(a, e))? {
-        Some(statespace::analysis::dcgain(g).map_err(|e| fail(a, e))?)
+        statespace::analysis::dcgain(g).ok()
     } else {
         None
     };
@@ -387,11 +452,8 @@ fn corners(u: &uncertain::Uss, p: f64) -> Vec<Vec<(String, f64)>> {
         })
         .collect();
     let k = reals.len();
-    let patterns: Vec<u64> = if k <= tol::PERTURB_MAX_ATOMS {
-        (0..1u64 << k).collect()
-    } else {
-        vec![0, u64::MAX]
-    };
+    let patterns: Vec<u64> =
+        if k <= tol::PERTURB_MAX_ATOMS { (0..1u64 << k).collect() } else { vec![0, u64::MAX] };
     patterns
         .into_iter()
         .map(|bits| {

@@ -56,7 +56,7 @@ impl Report {
 pub enum Status {
     /// It ran and produced a result.
     Ok,
-    /// It failed, was skipped because a dependency failed, or is not available yet.
+    /// It failed, or was skipped because a dependency failed.
     Error,
 }
 
@@ -141,6 +141,55 @@ pub enum JobResult {
     Time(TimeResult),
     /// `robstab`.
     RobStab(RobStabResult),
+    /// `musyn`.
+    Musyn(MusynResult),
+}
+
+/// One D-K iteration of `musyn`.
+#[derive(Clone, Debug, Serialize)]
+pub struct MusynIteration {
+    /// Iteration number, from 1.
+    pub iteration: usize,
+    /// γ of the K-step (scaled H∞ problem).
+    pub gamma: f64,
+    /// Peak μ upper bound of the closed loop over the grid.
+    pub mu_peak: f64,
+    /// Frequency of that peak (rad/s).
+    pub mu_peak_frequency: f64,
+    /// Orders of the D-scale fits used by the K-step, one per block.
+    pub fit_orders: Vec<usize>,
+    /// States of the iteration's controller.
+    pub controller_order: usize,
+}
+
+/// `musyn`.
+#[derive(Clone, Debug, Serialize)]
+pub struct MusynResult {
+    /// Peak μ upper bound with the returned controller (robust performance iff < 1).
+    pub mu_peak: f64,
+    /// Frequency of the peak (rad/s).
+    pub mu_peak_frequency: f64,
+    /// The controller.
+    pub controller: SystemData,
+    /// `‖F_l(P, K)‖∞` of the nominal performance channels (w → z), recomputed on the loop.
+    pub closed_loop_norm: f64,
+    /// Every D-K iteration.
+    pub history: Vec<MusynIteration>,
+    /// The iteration that produced the controller.
+    pub best_iteration: usize,
+    /// `true` when the iteration stopped on no improvement or the target, not on
+    /// `max_iter` or a failed K-step.
+    pub converged: bool,
+    /// Why it stopped (`TargetReached`, `NoImprovement`, `MaxIterations`, `KStepFailed`).
+    pub stop: String,
+    /// `1/mu_peak`.
+    pub robust_performance_margin: f64,
+    /// The block structure used: the uncertainty blocks then the performance block.
+    pub structure: Vec<String>,
+    /// Frequencies of the μ curve (rad/s).
+    pub omega: Vec<f64>,
+    /// μ upper bound of the best iteration on `omega`.
+    pub mu_curve: Vec<f64>,
 }
 
 /// `hinfnorm`.
