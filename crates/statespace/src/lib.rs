@@ -1,7 +1,7 @@
 //! Linear time-invariant models and what a control engineer does with them.
 //!
 //! * [`model`] — [`Ss`]: `(A, B, C, D)` in continuous or discrete time with named signals.
-//! * [`tf`], [`poly`], [`convert`], [`minreal`] — transfer functions, polynomials, ss ↔ tf,
+//! * [`tf`], [`poly`], [`convert`], [`mod@minreal`] — transfer functions, polynomials, ss ↔ tf,
 //!   minimal realization.
 //! * [`interconnect`] — series, parallel, feedback, append, concatenation, inverse, dual,
 //!   LFTs, the Redheffer star product and `connect` by signal names.

@@ -7,7 +7,7 @@
 //! LFT. Polynomial arithmetic on uncertain coefficients (sums and products of 1×1 static
 //! `Uss`, i.e. LFT algebra on constants) keeps `s^2 + 10*s + a` exact; when the value meets a
 //! state-space model (`G * K`) or a job needs the system, [`UModel::to_uss`] realises it with
-//! [`uncertain::utf`] (observable canonical form with the coefficients pulled out, Zhou, Doyle
+//! [`uncertain::utf()`] (observable canonical form with the coefficients pulled out, Zhou, Doyle
 //! & Glover, *Robust and Optimal Control*, 1996, §10.2). From there on arithmetic is
 //! [`uncertain`]'s LFT algebra (`plus`, `times`, `inverse`, `feedback`).
 
@@ -146,7 +146,7 @@ impl UModel {
     ///
     /// # Errors
     /// An improper rational function (more zeros than poles), or a failure of
-    /// [`uncertain::utf`].
+    /// [`uncertain::utf()`].
     pub fn to_uss(&self) -> VResult<Uss> {
         match self {
             UModel::Sys(u) => Ok(u.as_ref().clone()),
