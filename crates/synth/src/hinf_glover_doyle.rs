@@ -194,16 +194,23 @@ fn hinf_riccati(
             if let Some(l) =
                 sol.closed_loop_poles.iter().find(|l| -l.re <= tol::HAMILTONIAN_AXIS * l.norm())
             {
-                return Ok(Err(format!(
-                    "the closed-loop pole {l} of the Riccati solution is on the imaginary axis to working accuracy"
-                )));
+                let where_ = if l.re > 0.0 {
+                    "is in the right half plane (the computed solution is not stabilizing)"
+                } else {
+                    "is on the imaginary axis to working accuracy"
+                };
+                return Ok(Err(format!("the closed-loop pole {l} of the Riccati solution {where_}")));
             }
             Ok(Ok(sol))
         }
         Err(
             e @ (RiccatiError::ImaginaryAxisEigenvalues { .. }
             | RiccatiError::NoStabilizingSolution { .. }
-            | RiccatiError::SingularEquation { .. }),
+            | RiccatiError::SingularEquation { .. }
+            // A rejected Schur swap means the stable and antistable eigenvalues cannot be
+            // separated at working accuracy at this γ — the same verdict as eigenvalues on
+            // the axis: no stabilizing solution here, so the bisection moves γ up.
+            | RiccatiError::Linalg(linalg::LinalgError::SwapRejected { .. })),
         ) => Ok(Err(e.to_string())),
         Err(e) => Err(e.into()),
     }
