@@ -154,9 +154,14 @@ pub fn run_source(name: &str, src: &str, base: &Path, flags: &RunFlags<'_>) -> O
     }
     if let Some(dir) = flags.out {
         match crate::out::write_all(dir, &run.report) {
-            Ok(paths) => {
+            Ok(w) => {
                 if !flags.quiet {
-                    eprint(&format!("wrote {} file(s) to {}\n", paths.len(), dir.display()));
+                    eprint(&crate::out::exports::summary(&w.exports, Some(dir)));
+                    eprint(&format!(
+                        "wrote {} report file(s) to {}\n",
+                        w.report.len(),
+                        dir.display()
+                    ));
                 }
             }
             Err(e) => {
@@ -164,6 +169,9 @@ pub fn run_source(name: &str, src: &str, base: &Path, flags: &RunFlags<'_>) -> O
                 outcome = Outcome::Failure;
             }
         }
+    } else if !flags.quiet {
+        // Without --out nothing is written: say where the generated code would go.
+        eprint(&crate::out::exports::summary(&crate::out::exports::collect(&run.report), None));
     }
     if !flags.quiet {
         let ok = run.report.jobs.iter().filter(|j| j.status == Status::Ok).count();

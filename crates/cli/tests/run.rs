@@ -7,6 +7,9 @@ use std::process::Command;
 
 use serde_json::Value;
 
+mod common;
+use common::assert_well_formed_xml;
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
@@ -67,6 +70,28 @@ fn result_fields(kind: &str) -> &'static [&'static str] {
         "step" | "lsim" => {
             &["t", "y", "channels", "rise_time", "overshoot", "settling_time", "final_value"]
         }
+        "robperf" => &[
+            "margin_lower",
+            "margin_upper",
+            "mu_peak_upper",
+            "mu_peak_lower",
+            "critical_frequency",
+            "omega",
+            "mu_upper",
+            "mu_lower",
+        ],
+        "poles" => &["poles", "stable", "max_real"],
+        "codegen" => &[
+            "ts",
+            "method",
+            "realization",
+            "poles_discrete",
+            "nyquist_ok",
+            "fastest_pole_rad_s",
+            "nyquist_rad_s",
+            "deviation",
+            "files",
+        ],
         _ => &[],
     }
 }
@@ -338,33 +363,6 @@ fn robust_example_matches_closed_forms() {
     assert!((f(&ps[1]["values"]["c"]) - 1.2).abs() < 1e-14);
     assert_eq!(f(&ps[1]["corners"]), 2.0);
     assert!((f(&ps[1]["overshoot"][0]) - os(0.3)).abs() < 1e-3 * os(0.3));
-}
-
-/// Tag balance of an XML document, loosely: every `<x …>` closed by `</x>`, or self-closed.
-fn assert_well_formed_xml(s: &str) {
-    let mut stack: Vec<String> = Vec::new();
-    let mut rest = s;
-    while let Some(i) = rest.find('<') {
-        let j = rest[i..].find('>').map(|j| i + j).expect("unclosed tag");
-        let tag = &rest[i + 1..j];
-        assert!(!tag.contains('<'), "`<` inside a tag: {tag}");
-        if let Some(name) = tag.strip_prefix('/') {
-            assert_eq!(stack.pop().as_deref(), Some(name.trim()), "mismatched </{name}>");
-        } else if !tag.ends_with('/') && !tag.starts_with('?') && !tag.starts_with('!') {
-            stack.push(tag.split_whitespace().next().unwrap_or("").to_owned());
-        }
-        let text = &rest[..i];
-        assert!(!text.contains('>'), "stray `>` in text: {text}");
-        rest = &rest[j + 1..];
-    }
-    assert!(stack.is_empty(), "unclosed elements: {stack:?}");
-    for amp in s.match_indices('&') {
-        let ent = &s[amp.0..s.len().min(amp.0 + 6)];
-        assert!(
-            ["&amp;", "&lt;", "&gt;", "&quot;"].iter().any(|e| ent.starts_with(e)),
-            "raw & in {ent}"
-        );
-    }
 }
 
 #[test]

@@ -25,3 +25,17 @@ pub const STEP_SAMPLES: usize = 501;
 /// metrics are not monotone in the parameters, so corners are the candidates, but their
 /// number grows exponentially.
 pub const PERTURB_MAX_ATOMS: usize = 8;
+
+/// Most points of a frequency grid `[min, max, points]` (`omega:` of `robstab`, `robperf`,
+/// `musyn`): every point costs one μ bound (an LMI for real atoms), and 10 000 points over
+/// the usual six decades already resolve peaks far below the bounds' own accuracy.
+pub const GRID_MAX_POINTS: usize = 10_000;
+
+/// Samples of `lsim(…, t_final: T)` when `dt:` is not given: 1001 points (`dt = T/1000`)
+/// resolve signals whose fastest feature (a pulse, a square-wave edge) lasts ≥ 0.5 % of `T`;
+/// give `dt:` for shorter ones.
+pub const LSIM_SAMPLES: usize = 1001;
+
+/// Most samples of an `lsim` time grid (`t_final/dt + 1`): the report stores every sample of
+/// every channel, so 10⁶ samples (8 MB per channel) is the practical limit.
+pub const LSIM_MAX_SAMPLES: usize = 1_000_000;

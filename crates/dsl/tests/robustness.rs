@@ -69,6 +69,25 @@ const TOKENS: &[&str] = &[
     "1.2.3",
     "\"open",
     "@",
+    "export",
+    "codegen",
+    "lsim",
+    "lft",
+    "pid",
+    "poles",
+    "robperf",
+    "square",
+    "sine",
+    "multisine",
+    "pulses",
+    "constant",
+    "true",
+    "false",
+    "ts",
+    "u",
+    "\"tustin\"",
+    "\"c\"",
+    "[1e-3, 1e3, 61]",
 ];
 
 proptest! {
@@ -89,8 +108,12 @@ proptest! {
     }
 
     #[test]
-    fn mutated_contract_never_panics(cut in 0usize..1200, insert in 0..TOKENS.len()) {
-        let base = include_str!("../../../dsl-examples/joint_mixsyn.mu");
+    fn mutated_contract_never_panics(cut in 0usize..1200, insert in 0..TOKENS.len(), which in 0usize..3) {
+        let base = [
+            include_str!("../../../dsl-examples/joint_mixsyn.mu"),
+            include_str!("../../../dsl-examples/distillation.mu"),
+            include_str!("../../../dsl-examples/export.mu"),
+        ][which];
         let mut at = cut.min(base.len());
         while !base.is_char_boundary(at) {
             at -= 1;

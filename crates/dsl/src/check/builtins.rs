@@ -20,6 +20,8 @@ pub enum ArgKind {
     System,
     /// A generalized plant: an `interconnect` or a system.
     Plant,
+    /// An `interconnect`, a system or a matrix (a static generalized plant).
+    AnyPlant,
     /// A constant matrix or a system (e.g. `mussv`'s first argument).
     MatrixOrSystem,
     /// A string.
@@ -30,6 +32,19 @@ pub enum ArgKind {
     Percent,
     /// A list of percents `[0%, 5%]` (or one percent).
     PercentList,
+    /// `true` or `false`.
+    Bool,
+    /// A list of strings `["json", "c"]` (or one string).
+    StrList,
+    /// A logarithmic frequency grid `[min, max, points]` (rad/s, rad/s, count).
+    Grid,
+    /// A list of real numbers `[0.5, 2, 5]` (or one number).
+    RealList,
+    /// An order (an integer ≥ 0) or the string `"auto"`.
+    FitOrder,
+    /// An `lsim` input: a time signal, a list of signals (one per system input) or a matrix
+    /// of samples (one row per time).
+    Input,
 }
 
 impl ArgKind {
@@ -42,11 +57,18 @@ impl ArgKind {
             ArgKind::Matrix => "a matrix",
             ArgKind::System => "a system",
             ArgKind::Plant => "an interconnect or a system",
+            ArgKind::AnyPlant => "an interconnect, a system or a matrix",
             ArgKind::MatrixOrSystem => "a matrix or a system",
             ArgKind::Str => "a string",
             ArgKind::Blocks => "a block structure such as `[full(1,1), rep(2)]`",
             ArgKind::Percent => "a number or a percent such as `15%`",
             ArgKind::PercentList => "a list of percents such as `[0%, 5%]`",
+            ArgKind::Bool => "`true` or `false`",
+            ArgKind::StrList => "a list of strings such as `[\"json\", \"c\"]`",
+            ArgKind::Grid => "a frequency grid `[min, max, points]` such as `[1e-3, 1e3, 61]`",
+            ArgKind::RealList => "a list of real numbers such as `[0.5, 2, 5]`",
+            ArgKind::FitOrder => "an order (an integer ≥ 0) or `\"auto\"`",
+            ArgKind::Input => "a time signal, a list of signals `[r, d]` or a matrix of samples",
         }
     }
 }
@@ -127,6 +149,29 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "continuous algebraic Riccati equation A'X + XA - XB R⁻¹ B'X + Q = 0",
     },
     Builtin {
+        name: "codegen",
+        params: &[
+            req("sys", System),
+            req("ts", Real),
+            kw("method", Str),
+            kw("formats", StrList),
+            kw("precision", Str),
+            kw("realization", Str),
+            kw("prewarp", Real),
+            kw("umin", Real),
+            kw("umax", Real),
+            kw("name", Str),
+        ],
+        job: true,
+        summary: "discretize a controller and generate C, Rust, JSON and MATLAB code (an `export` binding)",
+    },
+    Builtin {
+        name: "constant",
+        params: &[req("value", Real)],
+        job: false,
+        summary: "constant time signal",
+    },
+    Builtin {
         name: "dare",
         params: &[
             req("a", RealMatrix),
@@ -192,6 +237,17 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "Hankel singular values",
     },
     Builtin {
+        name: "lft",
+        params: &[
+            req("plant", AnyPlant),
+            req("k", System),
+            opt("nmeas", PosInt),
+            opt("ncon", PosInt),
+        ],
+        job: false,
+        summary: "lower LFT F_l(P, K): closes the last outputs/inputs of P with the controller K",
+    },
+    Builtin {
         name: "load",
         params: &[req("path", Str), opt("var", Str)],
         job: false,
@@ -205,9 +261,17 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "lsim",
-        params: &[req("sys", System), req("u", RealMatrix), req("t", RealMatrix)],
+        params: &[
+            req("sys", System),
+            req("u", Input),
+            opt("t", RealMatrix),
+            kw("t_final", Real),
+            kw("dt", Real),
+            kw("perturb", PercentList),
+            kw("reference", PosInt),
+        ],
         job: true,
-        summary: "response to input samples `u` at times `t`",
+        summary: "response to input signals (or samples `u` at times `t`), optionally tracking errors and perturbed responses",
     },
     Builtin {
         name: "lyap",
@@ -222,6 +286,12 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "first-order weight with gain `dc` at 0, 1 at `crossover` rad/s, `hf` at ∞",
     },
     Builtin {
+        name: "multisine",
+        params: &[req("omegas", RealList), opt("amplitudes", RealList)],
+        job: false,
+        summary: "sum of sines Σ aₖ·sin(ωₖ t) (ωₖ in rad/s; amplitudes default to 1)",
+    },
+    Builtin {
         name: "mussv",
         params: &[req("m", MatrixOrSystem), req("blocks", Blocks)],
         job: true,
@@ -234,6 +304,13 @@ pub const BUILTINS: &[Builtin] = &[
             req("nmeas", PosInt),
             req("ncon", PosInt),
             kw("max_iter", PosInt),
+            kw("fit_order", FitOrder),
+            kw("omega", Grid),
+            kw("target", Real),
+            kw("tol", Real),
+            kw("mixed", Bool),
+            kw("seed", Real),
+            kw("reduce", PosInt),
         ],
         job: true,
         summary: "μ-synthesis by D-K iteration",
@@ -243,6 +320,24 @@ pub const BUILTINS: &[Builtin] = &[
         params: &[req("rows", PosInt), opt("cols", PosInt)],
         job: false,
         summary: "matrix of ones",
+    },
+    Builtin {
+        name: "pid",
+        params: &[opt("kp", Real), opt("ki", Real), opt("kd", Real), kw("tf", Real)],
+        job: false,
+        summary: "PID controller Kp + Ki/s + Kd·s/(tf·s + 1)",
+    },
+    Builtin {
+        name: "poles",
+        params: &[req("sys", System)],
+        job: true,
+        summary: "poles of a system (nominal poles of an uncertain one) and stability",
+    },
+    Builtin {
+        name: "pulses",
+        params: &[req("times", RealList), req("width", Real), opt("amplitude", Real)],
+        job: false,
+        summary: "rectangular pulses of height `amplitude` and duration `width` starting at `times`",
     },
     Builtin {
         name: "real",
@@ -257,10 +352,28 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "complex repeated scalar uncertainty block δ·I (for `mussv`)",
     },
     Builtin {
+        name: "robperf",
+        params: &[req("sys", System), kw("omega", Grid)],
+        job: true,
+        summary: "robust performance margin of an uncertain closed loop (its inputs/outputs are the performance channels)",
+    },
+    Builtin {
         name: "robstab",
-        params: &[req("sys", System)],
+        params: &[req("sys", System), kw("omega", Grid)],
         job: true,
         summary: "robust stability margin of an uncertain system",
+    },
+    Builtin {
+        name: "sine",
+        params: &[req("omega", Real), opt("amplitude", Real)],
+        job: false,
+        summary: "sine signal amplitude·sin(ω t), ω in rad/s",
+    },
+    Builtin {
+        name: "square",
+        params: &[req("period", Real), opt("amplitude", Real)],
+        job: false,
+        summary: "square wave: +amplitude for the first half of each period, −amplitude for the second",
     },
     Builtin {
         name: "ss",
@@ -280,6 +393,7 @@ pub const BUILTINS: &[Builtin] = &[
             kw("t_final", Real),
             kw("perturb", PercentList),
             kw("samples", PosInt),
+            kw("amplitude", Real),
         ],
         job: true,
         summary: "step response and its metrics (optionally at perturbed uncertain values)",
@@ -289,6 +403,12 @@ pub const BUILTINS: &[Builtin] = &[
         params: &[req("num", System), opt("den", System)],
         job: false,
         summary: "transfer function num/den, usually with polynomials in `s`",
+    },
+    Builtin {
+        name: "triangle",
+        params: &[req("period", Real), opt("amplitude", Real)],
+        job: false,
+        summary: "triangle wave between −amplitude and +amplitude, rising from 0 at t = 0",
     },
     Builtin {
         name: "ucomplex",
@@ -341,7 +461,7 @@ mod tests {
         assert_eq!(builtin("ss").map(Builtin::signature).as_deref(), Some("ss(a, b, c, d)"));
         assert_eq!(
             builtin("step").map(Builtin::signature).as_deref(),
-            Some("step(sys, t_final: …, perturb: …, samples: …)")
+            Some("step(sys, t_final: …, perturb: …, samples: …, amplitude: …)")
         );
         assert!(builtin("nope").is_none());
     }

@@ -8,6 +8,7 @@
 //! [`types::Ty::Unknown`], which every later rule accepts silently.
 
 pub mod builtins;
+pub mod calls;
 pub mod resolve;
 pub mod types;
 
@@ -24,7 +25,7 @@ use crate::syntax::span::Span;
 /// What introduced a top-level name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
-    /// A `let`/`param`/`plant`/`weight`/`delta`/`design` binding.
+    /// A `let`/`param`/`plant`/`weight`/`delta`/`design`/`export` binding.
     Binding(BindingKind),
     /// An `interconnect` block.
     Interconnect,
@@ -408,11 +409,22 @@ impl Checker {
             ArgKind::Matrix => is_num,
             ArgKind::System => is_num || matches!(t, Ty::System(_)),
             ArgKind::Plant => matches!(t, Ty::System(_) | Ty::Interconnect { .. }),
+            ArgKind::AnyPlant => is_num || matches!(t, Ty::System(_) | Ty::Interconnect { .. }),
             ArgKind::MatrixOrSystem => is_num || matches!(t, Ty::System(_)),
             ArgKind::Str => matches!(t, Ty::Str),
             ArgKind::Blocks => matches!(t, Ty::Blocks(_) | Ty::Block(_)),
             ArgKind::Percent => matches!(t, Ty::Percent) || t.is_real_scalar(),
             ArgKind::PercentList => matches!(t, Ty::PercentList | Ty::Percent),
+            ArgKind::Bool => matches!(t, Ty::Bool),
+            ArgKind::StrList => matches!(t, Ty::StrList | Ty::Str),
+            ArgKind::Grid | ArgKind::RealList => {
+                matches!(t, Ty::Num { complex: false, .. }) && !v.ty.uncertain
+            }
+            ArgKind::FitOrder => (t.is_real_scalar() && !v.ty.uncertain) || matches!(t, Ty::Str),
+            ArgKind::Input => {
+                matches!(t, Ty::Waveform | Ty::Waveforms(_))
+                    || (matches!(t, Ty::Num { complex: false, .. }) && !v.ty.uncertain)
+            }
         };
         let span = v.arg.value.span;
         if !accepted {
@@ -446,6 +458,110 @@ impl Checker {
         {
             self.err(span, format!("`{}` must be a positive integer, found {k}", p.name));
             return false;
+        }
+        self.arg_values(b, p, v)
+    }
+
+    /// Constant values of a list literal `[a, b, c]` (or of one constant), when all known.
+    fn konst_list(&self, e: &Expr) -> Option<Vec<f64>> {
+        match &e.kind {
+            ExprKind::Matrix(rows) => rows
+                .iter()
+                .flat_map(|r| &r.entries)
+                .map(|x| self.konst(x))
+                .collect::<Option<Vec<f64>>>(),
+            _ => self.konst(e).map(|k| vec![k]),
+        }
+    }
+
+    /// Value rules of the list-like kinds (grids, real lists, fit orders), when the values
+    /// are known statically.
+    fn arg_values(&mut self, b: &Builtin, p: &builtins::Param, v: &ArgVal<'_>) -> bool {
+        let span = v.arg.value.span;
+        let shape = v.ty.ty.shape();
+        let is_vector =
+            |s: Shape| matches!(s.rows, Some(1) | None) || matches!(s.cols, Some(1) | None);
+        match p.kind {
+            ArgKind::Grid => {
+                let count = shape.and_then(|s| s.rows.zip(s.cols)).map(|(r, c)| r * c);
+                if count.is_some_and(|n| n != 3) || shape.is_some_and(|s| !is_vector(s)) {
+                    let found = v.ty.ty.describe();
+                    self.diags.push(
+                        Diagnostic::error(
+                            span,
+                            format!("`{}` argument `{}` must be a grid `[min, max, points]`, found {found}", b.name, p.name),
+                        )
+                        .with_hint("e.g. `omega: [1e-3, 1e3, 61]`: 61 points from 10⁻³ to 10³ rad/s, logarithmically spaced"),
+                    );
+                    return false;
+                }
+                if let Some(g) = self.konst_list(&v.arg.value)
+                    && let [lo, hi, n] = g[..]
+                {
+                    let msg = if lo <= 0.0 || lo.is_nan() {
+                        Some(format!("the grid's lowest frequency must be positive, found {lo}"))
+                    } else if hi <= lo || hi.is_nan() {
+                        Some(format!(
+                            "the grid's highest frequency {hi} must exceed its lowest, {lo}"
+                        ))
+                    } else if n.fract() != 0.0 || n < 2.0 || n > crate::tol::GRID_MAX_POINTS as f64
+                    {
+                        Some(format!(
+                            "the grid's point count must be an integer from 2 to {}, found {n}",
+                            crate::tol::GRID_MAX_POINTS
+                        ))
+                    } else {
+                        None
+                    };
+                    if let Some(m) = msg {
+                        self.diags.push(Diagnostic::error(span, m).with_hint(
+                            "a grid is `[min, max, points]` in rad/s, e.g. `[1e-3, 1e3, 61]`",
+                        ));
+                        return false;
+                    }
+                }
+            }
+            ArgKind::RealList => {
+                if shape.is_some_and(|s| !is_vector(s)) {
+                    let found = v.ty.ty.describe();
+                    self.err(
+                        span,
+                        format!(
+                            "`{}` argument `{}` must be a list (one row), found {found}",
+                            b.name, p.name
+                        ),
+                    );
+                    return false;
+                }
+                if shape.is_some_and(|s| s.rows == Some(0) || s.cols == Some(0)) {
+                    self.err(span, format!("`{}` argument `{}` must not be empty", b.name, p.name));
+                    return false;
+                }
+            }
+            ArgKind::FitOrder => {
+                if let ExprKind::Str(text) = &v.arg.value.kind {
+                    if text != "auto" {
+                        self.diags.push(
+                            Diagnostic::error(span, format!("`{}` must be an integer or \"auto\", found \"{text}\"", p.name))
+                                .with_hint("`\"auto\"` picks the smallest acceptable order of each D-scale fit"),
+                        );
+                        return false;
+                    }
+                } else if let Some(k) = v.konst
+                    && (k.fract() != 0.0 || k < 0.0 || k > dscale::tol::FIT_MAX_ORDER as f64)
+                {
+                    self.err(
+                        span,
+                        format!(
+                            "`{}` must be an integer from 0 to {}, found {k}",
+                            p.name,
+                            dscale::tol::FIT_MAX_ORDER
+                        ),
+                    );
+                    return false;
+                }
+            }
+            _ => {}
         }
         true
     }
@@ -757,6 +873,9 @@ impl Checker {
                         }
                     }
                 }
+                if b.name == "musyn" {
+                    self.musyn_rules(b, a);
+                }
                 if b.name == "musyn" && !uncertain {
                     self.diags.push(
                         Diagnostic::warning(
@@ -780,38 +899,102 @@ impl Checker {
                 }
                 return Type::of(Ty::Result("robust stability result"));
             }
-            "step" | "lsim" => {
-                if given(2)
-                    && b.name == "step"
-                    && !a.first().and_then(|v| v.as_ref()).is_some_and(|v| v.ty.uncertain)
-                {
-                    self.diags.push(Diagnostic::warning(
-                        span(2),
-                        "`perturb:` has no effect: the system has no uncertain parameters",
-                    ));
+            "step" | "lsim" => return self.time_rules(b, call, a),
+            "robperf" => {
+                if !uncertain {
+                    self.diags.push(
+                        Diagnostic::warning(
+                            span(0),
+                            "`robperf` of a system without uncertain parameters",
+                        )
+                        .with_hint("build the system from `param`s (ureal) or `delta`s (ultidyn)"),
+                    );
                 }
-                if let Some(ExprKind::Matrix(rows)) =
-                    a.get(2).and_then(|v| v.as_ref()).map(|v| &v.arg.value.kind)
-                {
-                    for e in rows.iter().flat_map(|r| &r.entries) {
-                        if let ExprKind::Percent(p) = e.kind
-                            && !(0.0..=100.0).contains(&p)
-                        {
-                            self.err(e.span, format!("perturbations are percents of each parameter's nominal value, between 0% and 100%, found {p}%"));
-                        }
-                    }
+                return Type::of(Ty::Result("robust performance result"));
+            }
+            "poles" => {
+                return Type::of(Ty::Num {
+                    shape: Shape { rows: None, cols: Some(1) },
+                    complex: true,
+                });
+            }
+            "square" | "triangle" | "sine" | "multisine" | "pulses" | "constant" => {
+                self.signal_rules(b, call, a);
+                return Type::of(Ty::Waveform);
+            }
+            "pid" => {
+                let (kd, tf) = (konst(2), konst(3));
+                if !given(0) && !given(1) && !given(2) {
+                    self.diags.push(
+                        Diagnostic::error(
+                            call.callee.span.join(call.args_span),
+                            "`pid` needs at least one of `kp`, `ki`, `kd`",
+                        )
+                        .with_hint("e.g. `pid(kp: 2, ki: 0.5)`"),
+                    );
                 }
-                if b.name == "step"
-                    && let Some(t) = konst(1)
+                if let Some(t) = tf
                     && t <= 0.0
                 {
-                    self.err(span(1), format!("`t_final` must be positive, found {t}"));
+                    self.err(span(3), format!("`tf` must be positive, found {t}"));
                 }
-                return Type::of(Ty::Result(if b.name == "step" {
-                    "step response"
-                } else {
-                    "time response"
-                }));
+                if given(2) && kd != Some(0.0) && !given(3) {
+                    self.diags.push(
+                        Diagnostic::error(
+                            span(2),
+                            "a derivative term needs the filter time constant `tf`",
+                        )
+                        .with_hint("Kd·s/(tf·s + 1) is proper only with tf > 0, e.g. `tf: 0.01`"),
+                    );
+                }
+                Ty::System(Shape::SCALAR)
+            }
+            "lft" => {
+                let sk = shape(1);
+                let plant = a.first().and_then(|v| v.as_ref()).map(|v| v.ty.ty.clone());
+                let sp = match plant {
+                    Some(Ty::System(s)) => Some(s),
+                    Some(Ty::Num { shape, .. }) => Some(shape),
+                    _ => None,
+                };
+                let nmeas = if given(2) { int(2) } else { sk.and_then(|s| s.cols) };
+                let ncon = if given(3) { int(3) } else { sk.and_then(|s| s.rows) };
+                if let Some(sk) = sk
+                    && (!dims_agree(sk.rows, ncon) || !dims_agree(sk.cols, nmeas))
+                {
+                    let want = Shape { rows: ncon, cols: nmeas };
+                    self.size_err(span(1), format!("the controller is {sk} but `ncon` × `nmeas` is {want}"), "K maps the nmeas measurements (last outputs of P) to the ncon controls (last inputs of P)");
+                }
+                let mut rows = None;
+                let mut cols = None;
+                if let Some(sp) = sp {
+                    for (dim, k, what, i) in
+                        [(sp.rows, nmeas, "outputs", 2), (sp.cols, ncon, "inputs", 3)]
+                    {
+                        if let (Some(d), Some(k)) = (dim, k)
+                            && k >= d
+                        {
+                            let at = if given(i) { span(i) } else { span(1) };
+                            self.size_err(at, format!("the plant has {d} {what}, so it cannot close {k} of them with the controller"), "`lft(P, K)` keeps the first outputs and inputs of P as the closed loop's");
+                        }
+                    }
+                    rows = sp.rows.zip(nmeas).and_then(|(d, k)| d.checked_sub(k));
+                    cols = sp.cols.zip(ncon).and_then(|(d, k)| d.checked_sub(k));
+                }
+                Ty::System(Shape { rows, cols })
+            }
+            "codegen" => {
+                self.codegen_rules(b, call, a);
+                if uncertain {
+                    self.diags.push(
+                        Diagnostic::error(
+                            span(0),
+                            "`codegen` needs a controller without uncertain parameters",
+                        )
+                        .with_hint("export a designed controller (`design K = …`)"),
+                    );
+                }
+                return Type::of(Ty::System(shape(0).unwrap_or(Shape::UNKNOWN)));
             }
             _ => Ty::Unknown,
         };
@@ -852,7 +1035,42 @@ impl Checker {
             )
             .with_label(b.kind_span, format!("declared as `{kw}`"))
         };
+        if b.kind != BindingKind::Export && callee == Some("codegen") {
+            self.diags.push(
+                Diagnostic::error(b.value.span, format!("`codegen` must be bound with `export`, not `{kw}`"))
+                    .with_label(b.kind_span, format!("declared as `{kw}`"))
+                    .with_hint(format!("write `export {name} = codegen(…)`: the generated files are named after the binding")),
+            );
+            return;
+        }
         match b.kind {
+            BindingKind::Export => {
+                if callee != Some("codegen") {
+                    let d = Diagnostic::error(
+                        b.value.span,
+                        format!(
+                            "`export {name}` must be computed by `codegen`, found {}",
+                            ty.describe()
+                        ),
+                    )
+                    .with_label(b.kind_span, "declared as `export`")
+                    .with_hint(format!(
+                        "e.g. `export {name} = codegen(K, ts: 0.001, method: \"tustin\")`"
+                    ));
+                    self.diags.push(d);
+                } else if let ExprKind::Call(c) = &b.value.kind
+                    && !c.args.iter().any(|a| a.name.as_ref().is_some_and(|n| n.name == "name"))
+                    && let Err(e) = export::check_identifier(name)
+                {
+                    self.diags.push(
+                        Diagnostic::error(
+                            b.name.span,
+                            format!("the binding name prefixes the generated code: {e}"),
+                        )
+                        .with_hint("rename the binding or give `name: \"ident\"`"),
+                    );
+                }
+            }
             BindingKind::Let => {}
             BindingKind::Param => {
                 if !matches!(ty, Ty::Num { shape, .. } if shape.is_scalar()) {

@@ -383,6 +383,9 @@ impl Checker {
             self.diags.push(d);
             return Type::UNKNOWN;
         }
+        if id.name == "true" || id.name == "false" {
+            return Type::of(Ty::Bool);
+        }
         if let Some(b) = builtin(&id.name) {
             self.diags.push(
                 Diagnostic::error(id.span, format!("`{}` is a function, not a value", id.name))

@@ -91,6 +91,15 @@ pub enum Ty {
     PercentList,
     /// A string.
     Str,
+    /// A list of strings such as `["json", "c"]`.
+    StrList,
+    /// `true` or `false`.
+    Bool,
+    /// A time signal (a function of time such as `square(period: 4, amplitude: 1)`), an
+    /// input of `lsim`.
+    Waveform,
+    /// A list of time signals `[r, d]`, one per input of a system.
+    Waveforms(u32),
     /// One uncertainty block for `mussv`: Δᵢ of size rows×cols.
     Block(Shape),
     /// A list of uncertainty blocks; the shape is the size of the block-diagonal Δ.
@@ -158,6 +167,12 @@ impl Ty {
             Ty::Percent => "a percent".to_owned(),
             Ty::PercentList => "a list of percents".to_owned(),
             Ty::Str => "a string".to_owned(),
+            Ty::StrList => "a list of strings".to_owned(),
+            Ty::Bool => "a boolean".to_owned(),
+            Ty::Waveform => "a time signal".to_owned(),
+            Ty::Waveforms(n) => {
+                format!("a list of {n} time signal{}", if *n == 1 { "" } else { "s" })
+            }
             Ty::Block(_) => "an uncertainty block".to_owned(),
             Ty::Blocks(_) => "a block structure".to_owned(),
             Ty::Interconnect { .. } => "an interconnect".to_owned(),
@@ -214,7 +229,7 @@ fn err(side: Side, message: String, hint: Option<&str>) -> TypeError {
 
 /// `true` for values that may appear in arithmetic at all.
 fn arithmetic_operand(t: &Ty) -> bool {
-    matches!(t, Ty::Num { .. } | Ty::System(_) | Ty::Signal | Ty::Unknown)
+    matches!(t, Ty::Num { .. } | Ty::System(_) | Ty::Signal | Ty::Waveform | Ty::Unknown)
 }
 
 /// Why a value cannot be an operand, if it cannot.
@@ -225,7 +240,12 @@ pub fn operand_error(t: &Ty) -> Option<(String, Option<&'static str>)> {
                 .to_owned(),
             Some("write the fraction as a number, e.g. `0.15` instead of `15%`"),
         ),
-        Ty::Str => ("a string cannot be used in arithmetic".to_owned(), None),
+        Ty::Str | Ty::StrList => ("a string cannot be used in arithmetic".to_owned(), None),
+        Ty::Bool => ("`true`/`false` cannot be used in arithmetic".to_owned(), None),
+        Ty::Waveforms(_) => (
+            "a list of time signals cannot be used in arithmetic".to_owned(),
+            Some("combine the signals one by one, e.g. `[r1 + r2, d]`"),
+        ),
         Ty::Block(_) | Ty::Blocks(_) => {
             ("uncertainty blocks can only be passed to `mussv`".to_owned(), None)
         }
@@ -260,6 +280,31 @@ pub fn binary(
     }
     debug_assert!(arithmetic_operand(&l.ty) && arithmetic_operand(&r.ty));
     let sym = op.symbol();
+    // Time signals: sums, and scaling or offsets by real constants.
+    if matches!(l.ty, Ty::Waveform) || matches!(r.ty, Ty::Waveform) {
+        let real_const = |t: &Type| t.ty.is_real_scalar() && !t.uncertain;
+        let ok = match (op, &l.ty, &r.ty) {
+            (Add | Sub, Ty::Waveform, Ty::Waveform) => true,
+            (Add | Sub | Mul, Ty::Waveform, _) => real_const(r),
+            (Add | Sub | Mul, _, Ty::Waveform) => real_const(l),
+            (Div, Ty::Waveform, _) => real_const(r),
+            _ => false,
+        };
+        if ok {
+            return Ok(Type::of(Ty::Waveform));
+        }
+        return Err(err(
+            Side::Both,
+            format!(
+                "`{sym}` is not defined between {} and {}",
+                if l.uncertain { "an uncertain value".to_owned() } else { l.ty.describe() },
+                if r.uncertain { "an uncertain value".to_owned() } else { r.ty.describe() }
+            ),
+            Some(
+                "time signals add (`r + d`) and scale by real constants (`0.5 * r`); pass them to a system with `lsim(G, u: r)`",
+            ),
+        ));
+    }
     // Signals: linear combinations, and systems/gains applied to signals.
     if matches!(l.ty, Ty::Signal) || matches!(r.ty, Ty::Signal) {
         return match (op, &l.ty, &r.ty) {
@@ -443,6 +488,42 @@ pub fn matrix(rows: &[Vec<Type>]) -> Result<Type, (usize, Option<usize>, String,
             "percent literals cannot be mixed with other entries in a list".to_owned(),
             Some("write every entry with `%`, e.g. `[0%, 5%]`".to_owned()),
         ));
+    }
+    let n_str = entries().filter(|(_, _, t)| matches!(t.ty, Ty::Str)).count();
+    if n_str > 0 {
+        if n_str == count {
+            return Ok(Type::of(Ty::StrList));
+        }
+        let (i, j, _) =
+            entries().find(|(_, _, t)| !matches!(t.ty, Ty::Str)).unwrap_or((0, 0, &Type::UNKNOWN));
+        return Err((
+            i,
+            Some(j),
+            "strings cannot be mixed with other entries in a list".to_owned(),
+            Some("write every entry as a string, e.g. `[\"json\", \"c\"]`".to_owned()),
+        ));
+    }
+    if entries().any(|(_, _, t)| matches!(t.ty, Ty::Waveform)) {
+        if let Some((i, j, t)) = entries().find(|(_, _, t)| {
+            !matches!(t.ty, Ty::Waveform) && (!t.ty.is_real_scalar() || t.uncertain)
+        }) {
+            let m = format!("a list of time signals cannot contain {}", t.ty.describe());
+            return Err((
+                i,
+                Some(j),
+                m,
+                Some("entries are signals (`sine(omega: 1)`) or real constants (`0`)".to_owned()),
+            ));
+        }
+        if rows.len() > 1 && rows.iter().any(|r| r.len() > 1) {
+            return Err((
+                1,
+                None,
+                "a list of time signals must be a single row or a single column".to_owned(),
+                Some("one signal per system input, in order: `[r, d]`".to_owned()),
+            ));
+        }
+        return Ok(Type::of(Ty::Waveforms(u32::try_from(count).unwrap_or(u32::MAX))));
     }
     let n_block = entries().filter(|(_, _, t)| matches!(t.ty, Ty::Block(_))).count();
     if n_block > 0 {

@@ -1,14 +1,15 @@
 //! Evaluation of checked `.mu` expressions into [`Value`]s.
 //!
 //! [`eval_expr`] walks an expression with the values of the bindings it depends on. Value
-//! built-ins (`ss`, `tf`, `eye`, `load`, `feedback`, `makeweight`, `ureal`, …) are evaluated
-//! here; job built-ins are delegated to [`crate::jobs::run`] (a job nested inside an
+//! built-ins (`ss`, `tf`, `eye`, `load`, `feedback`, `makeweight`, `ureal`, `pid`, `lft`, the
+//! time signals of [`signal`], …) are evaluated here; job built-ins are delegated to [`crate::jobs::run`] (a job nested inside an
 //! expression contributes its value, e.g. `2 * hinfnorm(G)`). Every failure is a [`Failure`]
 //! at the span of the sub-expression that caused it, so numerical problems still point at the
 //! source.
 
 pub mod interconnect;
 pub mod load;
+pub mod signal;
 pub mod umodel;
 pub mod value;
 
@@ -87,6 +88,8 @@ pub struct CallArgs {
     pub slots: Vec<Option<ArgValue>>,
     /// The span of the whole call.
     pub span: Span,
+    /// The binding whose value the call computes (names exported files and atoms).
+    pub binding: String,
 }
 
 impl CallArgs {
@@ -158,10 +161,12 @@ pub fn eval_expr(ctx: &Ctx<'_>, e: &Expr) -> Result<Value, Failure> {
             if id.name == "s" {
                 return Ok(Value::Tf(Tf::s()));
             }
-            ctx.globals
-                .get(&id.name)
-                .cloned()
-                .ok_or_else(|| at(format!("`{}` has no value", id.name)))
+            match ctx.globals.get(&id.name) {
+                Some(v) => Ok(v.clone()),
+                None if id.name == "true" => Ok(Value::Bool(true)),
+                None if id.name == "false" => Ok(Value::Bool(false)),
+                None => Err(at(format!("`{}` has no value", id.name))),
+            }
         }
         ExprKind::Matrix(rows) => {
             let vals: Vec<Vec<Value>> = rows
@@ -223,7 +228,7 @@ pub fn eval_args(ctx: &Ctx<'_>, call: &Call, span: Span) -> Result<CallArgs, Fai
         let value = eval_expr(ctx, &a.value)?;
         slots[slot] = Some(ArgValue { value, span: a.value.span });
     }
-    Ok(CallArgs { builtin: b, slots, span })
+    Ok(CallArgs { builtin: b, slots, span, binding: ctx.binding.to_owned() })
 }
 
 fn mat_of(rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Value {
@@ -412,8 +417,141 @@ pub fn call_value(ctx: &Ctx<'_>, a: &CallArgs) -> Result<Value, Failure> {
                 .map_err(|e| e.to_string());
             Ok(Value::uncertain(Value::Ss(Ss::gain(Mat::zeros(rows, cols))), vec![atom], model))
         }
+        "square" | "triangle" | "sine" | "multisine" | "pulses" | "constant" => {
+            signal_value(a).map(Value::Signal)
+        }
+        "pid" => pid(a),
+        "lft" => lft(a),
         other => Err(Failure::new(a.span, format!("`{other}` cannot be evaluated"))),
     }
+}
+
+/// A real vector argument (a 1×n or n×1 matrix) as a list.
+fn real_list(a: &CallArgs, name: &str) -> Result<Vec<f64>, Failure> {
+    a.with(name, |v, w| {
+        let m = v.as_real(w)?;
+        if m.nrows() != 1 && m.ncols() != 1 {
+            return Err(format!("{w} must be a list, found a {}×{} matrix", m.nrows(), m.ncols()));
+        }
+        let out: Vec<f64> = (0..m.nrows())
+            .flat_map(|i| (0..m.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| m[(i, j)])
+            .collect();
+        if out.iter().any(|x| !x.is_finite()) {
+            return Err(format!("{w} must be finite"));
+        }
+        Ok(out)
+    })
+}
+
+/// A finite argument, positive when `positive`.
+fn real_arg(a: &CallArgs, name: &str, positive: bool) -> Result<Option<f64>, Failure> {
+    a.opt(name, |v, w| {
+        let x = v.as_f64(w)?;
+        if !x.is_finite() || (positive && x <= 0.0) {
+            let what = if positive { "positive" } else { "finite" };
+            return Err(format!("{w} must be {what}, found {x}"));
+        }
+        Ok(x)
+    })
+}
+
+/// The elementary time signals (see [`signal`]).
+fn signal_value(a: &CallArgs) -> Result<signal::Waveform, Failure> {
+    use signal::Waveform;
+    let amplitude = real_arg(a, "amplitude", false)?.unwrap_or(1.0);
+    let need = |name: &str, positive: bool| {
+        real_arg(a, name, positive)?.ok_or_else(|| {
+            Failure::new(a.span, format!("`{}` is missing argument `{name}`", a.builtin.name))
+        })
+    };
+    Ok(match a.builtin.name {
+        "square" => Waveform::Square { period: need("period", true)?, amplitude },
+        "triangle" => Waveform::Triangle { period: need("period", true)?, amplitude },
+        "sine" => Waveform::Sine { omega: need("omega", true)?, amplitude },
+        "constant" => Waveform::Constant(need("value", false)?),
+        "pulses" => Waveform::Pulses {
+            times: real_list(a, "times")?,
+            amplitude,
+            width: need("width", true)?,
+        },
+        _ => {
+            let omegas = real_list(a, "omegas")?;
+            if let Some(w) = omegas.iter().find(|w| **w <= 0.0) {
+                return Err(Failure::new(
+                    a.req("omegas")?.span,
+                    format!("frequencies must be positive, found {w}"),
+                ));
+            }
+            let amplitudes = match a.named("amplitudes") {
+                Some(_) => real_list(a, "amplitudes")?,
+                None => vec![1.0; omegas.len()],
+            };
+            if amplitudes.len() != omegas.len() {
+                return Err(Failure::new(
+                    a.req("amplitudes")?.span,
+                    format!("{} amplitudes for {} frequencies", amplitudes.len(), omegas.len()),
+                ));
+            }
+            Waveform::Multisine { omegas, amplitudes }
+        }
+    })
+}
+
+/// `pid(kp, ki, kd, tf)`: `Kp + Ki/s + Kd·s/(tf·s + 1)` over the common denominator
+/// `s(tf·s + 1)` (terms that are zero drop their factor of the denominator).
+fn pid(a: &CallArgs) -> Result<Value, Failure> {
+    use statespace::poly::Poly;
+    let kp = real_arg(a, "kp", false)?.unwrap_or(0.0);
+    let ki = real_arg(a, "ki", false)?.unwrap_or(0.0);
+    let kd = real_arg(a, "kd", false)?.unwrap_or(0.0);
+    let tf = real_arg(a, "tf", true)?;
+    let (num, den) = match (ki != 0.0, kd != 0.0) {
+        (false, false) => (vec![kp], vec![1.0]),
+        (true, false) => (vec![kp, ki], vec![1.0, 0.0]),
+        (ki_on, true) => {
+            let Some(tf) = tf else {
+                return Err(Failure::new(
+                    a.req("kd")?.span,
+                    "a derivative term needs the filter time constant `tf`",
+                ));
+            };
+            if ki_on {
+                (vec![kp * tf + kd, kp + ki * tf, ki], vec![tf, 1.0, 0.0])
+            } else {
+                (vec![kp * tf + kd, kp], vec![tf, 1.0])
+            }
+        }
+    };
+    Tf::siso(Poly::new(num), Poly::new(den))
+        .map(|t| Value::Tf(t.normalize()))
+        .map_err(|e| Failure::new(a.span, format!("pid: {e}")))
+}
+
+/// `lft(P, K)`: the lower LFT `F_l(P, K)`, with the uncertainty model `F_l(P_Δ, K_Δ)` when
+/// either side is uncertain (the Δ blocks stay).
+fn lft(a: &CallArgs) -> Result<Value, Failure> {
+    let p = &a.req("plant")?.value;
+    let k = &a.req("k")?.value;
+    let pg = a.with("plant", Value::as_ss)?;
+    let kg = a.with("k", Value::as_ss)?;
+    let nmeas = a.opt("nmeas", Value::as_usize)?.unwrap_or(kg.ninputs());
+    let ncon = a.opt("ncon", Value::as_usize)?.unwrap_or(kg.noutputs());
+    let nominal = statespace::interconnect::lft_lower(&pg, &kg, nmeas, ncon)
+        .map_err(|e| Failure::new(a.span, format!("lft: {e}")))?;
+    let atoms = value::merge_atoms(p.atoms(), k.atoms());
+    if atoms.is_empty() {
+        return Ok(Value::Ss(nominal));
+    }
+    let model = p
+        .as_uss("the plant")
+        .and_then(|pu| Ok((pu, k.as_uss("the controller")?)))
+        .and_then(|(pu, ku)| {
+            uncertain::lft_lower(&pu, &ku, nmeas, ncon)
+                .map(umodel::UModel::from)
+                .map_err(|e| e.to_string())
+        });
+    Ok(Value::uncertain(Value::Ss(nominal), atoms, model))
 }
 
 #[cfg(test)]

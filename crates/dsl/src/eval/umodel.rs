@@ -152,6 +152,11 @@ impl UModel {
             UModel::Sys(u) => Ok(u.as_ref().clone()),
             UModel::Rational { num, den } => {
                 let (num, den) = (trim(num.clone()), trim(den.clone()));
+                // A zero numerator is the zero gain whatever the denominator (`utf` needs a
+                // non-zero numerator).
+                if num.iter().all(|c| is_const(c, 0.0)) {
+                    return Ok(Uss::constant(faer::Mat::zeros(1, 1)));
+                }
                 if num.len() > den.len() {
                     return Err(format!(
                         "the uncertain transfer function is improper (numerator degree {}, denominator degree {})",

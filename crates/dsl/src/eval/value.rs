@@ -26,6 +26,7 @@ use statespace::interconnect::{self, FeedbackSign};
 use statespace::poly::Poly;
 use statespace::tf::Tf;
 
+use super::signal::Waveform;
 use super::umodel::UModel;
 use crate::ast::BinOp;
 
@@ -81,6 +82,14 @@ pub enum Value {
     Ss(Ss),
     /// A string.
     Str(String),
+    /// A list of strings.
+    Strs(Vec<String>),
+    /// `true` or `false`.
+    Bool(bool),
+    /// A time signal (an `lsim` input).
+    Signal(Waveform),
+    /// A list of time signals, one per system input.
+    Signals(Vec<Waveform>),
     /// A percent literal (the number before `%`).
     Percent(f64),
     /// A list of percents.
@@ -123,6 +132,10 @@ impl Value {
                 s.nstates()
             ),
             Value::Str(_) => "a string".into(),
+            Value::Strs(_) => "a list of strings".into(),
+            Value::Bool(_) => "a boolean".into(),
+            Value::Signal(_) => "a time signal".into(),
+            Value::Signals(v) => format!("a list of {} time signals", v.len()),
             Value::Percent(_) => "a percent".into(),
             Value::Percents(_) => "a list of percents".into(),
             Value::Blocks(_) => "a block structure".into(),
@@ -556,6 +569,9 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
         let model = UModel::of(l).and_then(|a| UModel::binary(op, &a, &UModel::of(r)?));
         return Ok(Value::uncertain(v, atoms, model));
     }
+    if let Some(v) = signal_binary(op, l, r) {
+        return v;
+    }
     match (l, r) {
         (Value::Real(a), Value::Real(b)) => real_binary(op, a, b),
         (Value::Real(_) | Value::Complex(_), Value::Real(_) | Value::Complex(_)) => complex_binary(
@@ -576,9 +592,43 @@ pub fn binary(op: BinOp, l: &Value, r: &Value) -> VResult<Value> {
     }
 }
 
+/// `l op r` when an operand is a time signal (`None` otherwise): signals add, and scale by
+/// or add real scalars.
+fn signal_binary(op: BinOp, l: &Value, r: &Value) -> Option<VResult<Value>> {
+    let scalar = |v: &Value| match v {
+        Value::Real(m) if is_scalar_mat(m) => Some(m[(0, 0)]),
+        _ => None,
+    };
+    let out = match (op, l, r) {
+        (BinOp::Add, Value::Signal(a), Value::Signal(b)) => a.plus(b),
+        (BinOp::Sub, Value::Signal(a), Value::Signal(b)) => a.plus(&b.scaled(-1.0)),
+        (_, Value::Signal(a), other) => match (op, scalar(other)) {
+            (BinOp::Add, Some(k)) => a.plus(&Waveform::Constant(k)),
+            (BinOp::Sub, Some(k)) => a.plus(&Waveform::Constant(-k)),
+            (BinOp::Mul, Some(k)) => a.scaled(k),
+            (BinOp::Div, Some(k)) if k != 0.0 => a.scaled(1.0 / k),
+            (BinOp::Div, Some(_)) => return Some(Err("division of a signal by zero".into())),
+            _ => return Some(Err(signal_op_error(op, l, r))),
+        },
+        (_, other, Value::Signal(b)) => match (op, scalar(other)) {
+            (BinOp::Add, Some(k)) => b.plus(&Waveform::Constant(k)),
+            (BinOp::Sub, Some(k)) => b.scaled(-1.0).plus(&Waveform::Constant(k)),
+            (BinOp::Mul, Some(k)) => b.scaled(k),
+            _ => return Some(Err(signal_op_error(op, l, r))),
+        },
+        _ => return None,
+    };
+    Some(Ok(Value::Signal(out)))
+}
+
+fn signal_op_error(op: BinOp, l: &Value, r: &Value) -> String {
+    format!("`{}` is not defined between {} and {}", op.symbol(), l.describe(), r.describe())
+}
+
 /// `-v`.
 pub fn negate(v: &Value) -> VResult<Value> {
     match v {
+        Value::Signal(w) => Ok(Value::Signal(w.scaled(-1.0))),
         Value::Uncertain { nominal, atoms, model } => {
             let m = model.as_ref().clone().and_then(|m| m.negate());
             Ok(Value::uncertain(negate(nominal)?, atoms.clone(), m))
@@ -628,6 +678,26 @@ pub fn concat(rows: &[Vec<Value>]) -> VResult<Value> {
     if flat().all(|v| matches!(v, Value::Percent(_))) {
         let p = flat().filter_map(|v| if let Value::Percent(p) = v { Some(*p) } else { None });
         return Ok(Value::Percents(p.collect()));
+    }
+    if flat().all(|v| matches!(v, Value::Str(_))) {
+        let p = flat().filter_map(|v| if let Value::Str(s) = v { Some(s.clone()) } else { None });
+        return Ok(Value::Strs(p.collect()));
+    }
+    if flat().any(|v| matches!(v, Value::Signal(_))) {
+        let mut out = Vec::new();
+        for v in flat() {
+            match v {
+                Value::Signal(w) => out.push(w.clone()),
+                Value::Real(m) if is_scalar_mat(m) => out.push(Waveform::Constant(m[(0, 0)])),
+                other => {
+                    return Err(format!(
+                        "a list of time signals cannot contain {}",
+                        other.describe()
+                    ));
+                }
+            }
+        }
+        return Ok(Value::Signals(out));
     }
     if flat().all(|v| matches!(v, Value::Blocks(_))) {
         let mut blocks = Vec::new();
@@ -730,13 +800,22 @@ pub fn feedback(sys: &Value, k: &Value, positive: bool) -> VResult<Value> {
     if let (Some(g), Some(kk)) = (sys.nominal().siso_tf(), k.nominal().siso_tf())
         && matches!(sys.nominal(), Value::Tf(_))
     {
-        // g / (1 ∓ k g), exact for SISO transfer functions.
-        let one = Tf::siso(Poly::one(), Poly::one()).map_err(|e| e.to_string())?;
-        let kg = kk.times(&g).map_err(|e| e.to_string())?;
-        let den =
-            if positive { one.minus(&kg) } else { one.plus(&kg) }.map_err(|e| e.to_string())?;
+        // g/(1 ∓ k g) with g = n_g/d_g, k = n_k/d_k is n_g d_k/(d_g d_k ∓ n_k n_g): formed
+        // directly, so no common factor (d_g twice) inflates the degree — a redundant factor
+        // would make the later state-space realization ill-conditioned.
+        let p = |t: &Tf, num: bool| {
+            if num { t.num(0, 0) } else { t.den(0, 0) }.cloned().map_err(|e| e.to_string())
+        };
+        let (ng, dg, nk, dk) = (p(&g, true)?, p(&g, false)?, p(&kk, true)?, p(&kk, false)?);
+        let loop_gain = &nk * &ng;
+        let open = &dg * &dk;
+        let den = if positive { &open - &loop_gain } else { &open + &loop_gain };
+        if den.is_zero() {
+            return Err("the feedback loop is singular: 1 ∓ k·sys is identically zero".into());
+        }
+        let cl = Tf::siso(&ng * &dk, den).map_err(|e| e.to_string())?.normalize();
         let model = feedback_model(sys, k, positive, &atoms);
-        return Ok(Value::uncertain(Value::Tf(tf_div(&g, &den)?), atoms, model));
+        return Ok(Value::uncertain(Value::Tf(cl), atoms, model));
     }
     let g = sys.as_ss("`sys`")?;
     let kk = k.as_ss("`k`")?;
@@ -810,6 +889,37 @@ mod tests {
         };
         // 2/(s² + 3) at s = 0.
         assert!((cl.dcgain()[(0, 0)] - 2.0 / 3.0).abs() < 1e-14);
+    }
+
+    /// Regression (robot.mu's eq.-27 loop): the exact SISO feedback must not carry the plant's
+    /// denominator twice; the redundant factor made the realization lose states (one pole
+    /// instead of six). The poles must match the state-space loop of separate realizations.
+    #[test]
+    fn siso_feedback_keeps_every_closed_loop_pole() {
+        let poly = |c: &[f64]| Poly::new(c.to_vec());
+        let g = Tf::siso(poly(&[1.2]), poly(&[1.0, 10.0, 1.0 / 16.0])).unwrap();
+        let nk = &(&poly(&[1.0, 28.6]) * &poly(&[1.0, 2.5, 1.8])) * -30.0;
+        let dk = &(&poly(&[1.0, 5.2]) * &poly(&[1.0, 0.5])) * &poly(&[1.0, 10.5, 116.2]);
+        let k = Tf::siso(nk, dk).unwrap();
+        for positive in [false, true] {
+            let open = binary(BinOp::Mul, &Value::Tf(g.clone()), &Value::Tf(k.clone())).unwrap();
+            let cl = feedback(&open, &Value::scalar(1.0), positive).unwrap();
+            let mut ours = statespace::analysis::poles(&cl.as_ss("cl").unwrap()).unwrap();
+            let series = &tf_to_ss(&g).unwrap() * &tf_to_ss(&k).unwrap();
+            let sign = if positive { FeedbackSign::Positive } else { FeedbackSign::Negative };
+            let reference =
+                interconnect::feedback(&series.unwrap(), &Ss::gain(Mat::identity(1, 1)), sign)
+                    .unwrap();
+            let mut want = statespace::analysis::poles(&reference).unwrap();
+            assert_eq!(ours.len(), 6, "{ours:?}");
+            let key =
+                |z: &c64| (z.re * 1e6).round() as i64 * 1_000_000_000 + (z.im * 1e6).round() as i64;
+            ours.sort_by_key(key);
+            want.sort_by_key(key);
+            for (a, b) in ours.iter().zip(&want) {
+                assert!((a - b).norm() < 1e-6 * (1.0 + b.norm()), "{ours:?} vs {want:?}");
+            }
+        }
     }
 
     #[test]

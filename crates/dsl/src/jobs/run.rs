@@ -5,8 +5,9 @@
 //! message (`care: the Hamiltonian has 2 eigenvalues on the imaginary axis …`).
 //! Jobs on uncertain values (built from `ureal`/`ucomplex`/`ultidyn`) run on the nominal
 //! value, as MATLAB does for `hinfnorm(uss)`, except those that need the uncertainty model
-//! itself (`robstab`, `musyn`, `step(…, perturb: …)`), which use the value's
-//! [`uncertain::Uss`] (see [`crate::eval::umodel`]).
+//! itself (`robstab`, `robperf`, `musyn`, `step(…, perturb: …)`, `lsim(…, perturb: …)`),
+//! which use the value's [`uncertain::Uss`] (see [`crate::eval::umodel`]). The `codegen`
+//! job of `export` bindings is in [`super::codegen`].
 
 use faer::Mat;
 use statespace::Ss;
@@ -14,8 +15,9 @@ use statespace::Ss;
 use crate::eval::{CallArgs, Failure, Value};
 use crate::report::{
     GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, MuResult,
-    MusynIteration, MusynResult, PerturbedStep, ReductionResult, RiccatiResult, RobStabResult,
-    SigmaCurve, SynthesisResult, SystemData, TimeResult, WorstData, complex, matrix,
+    MusynIteration, MusynResult, MusynTimingData, PerturbedStep, PolesResult, ReductionResult,
+    RiccatiResult, RobPerfResult, RobStabResult, SigmaCurve, SynthesisResult, SystemData,
+    TimeResult, WorstData, complex, matrix,
 };
 use crate::tol;
 
@@ -67,6 +69,9 @@ pub fn run_job(a: &CallArgs) -> Result<JobOutput, Failure> {
         "lsim" => lsim(a),
         "musyn" => musyn(a),
         "robstab" => robstab(a),
+        "robperf" => robperf(a),
+        "poles" => poles(a),
+        "codegen" => super::codegen::codegen(a),
         other => Err(Failure::new(a.span, format!("`{other}` is not a job"))),
     }
 }
@@ -308,6 +313,48 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
     if let Some(k) = max_iter {
         opts.max_iter = k;
     }
+    if let Some(v) = a.named("fit_order") {
+        opts.fit_order = match &v.value {
+            Value::Str(s) if s == "auto" => {
+                dscale::FitOrder::Auto { max: dscale::tol::FIT_MAX_ORDER }
+            }
+            other => {
+                let k = other.as_f64("`fit_order`").map_err(|m| Failure::new(v.span, m))?;
+                if k.fract() != 0.0 || !(0.0..=dscale::tol::FIT_MAX_ORDER as f64).contains(&k) {
+                    return Err(Failure::new(
+                        v.span,
+                        format!(
+                            "`fit_order` must be an integer from 0 to {} or \"auto\", found {k}",
+                            dscale::tol::FIT_MAX_ORDER
+                        ),
+                    ));
+                }
+                dscale::FitOrder::Fixed(k as usize)
+            }
+        };
+    }
+    if let Some(w) = grid(a, "omega")? {
+        opts.omega = synth::musyn::OmegaGrid::Given(w);
+    }
+    if let Some(t) = a.opt("target", positive)? {
+        opts.target_mu = Some(t);
+    }
+    if let Some(t) = a.opt("tol", positive)? {
+        opts.tol = t;
+    }
+    if let Some(v) = a.named("mixed") {
+        opts.mixed_mu = matches!(v.value, Value::Bool(true));
+    }
+    if let Some(seed) = a.opt("seed", Value::as_f64)? {
+        if seed.fract() != 0.0 || !(0.0..=2f64.powi(53)).contains(&seed) {
+            return Err(Failure::new(
+                a.req("seed")?.span,
+                format!("`seed` must be a non-negative integer, found {seed}"),
+            ));
+        }
+        opts.seed = seed as u64;
+    }
+    opts.reduce_to = a.opt("reduce", Value::as_usize)?;
     let sol = synth::musyn(&prob, &opts).map_err(|e| fail(a, e))?;
     // The nominal performance loop w → z: Δ = 0 drops the Δ channels of F_l(M, K).
     let (r, c) = (u.delta_rows(), u.delta_cols());
@@ -334,6 +381,9 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
                     mu_peak_frequency: h.mu_peak_frequency,
                     fit_orders: h.fit_orders.clone(),
                     controller_order: h.controller_order,
+                    seconds: h.seconds,
+                    omega: sol.omega.clone(),
+                    mu: h.mu_curve.clone(),
                 })
                 .collect(),
             best_iteration: sol.best_iteration,
@@ -343,16 +393,22 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
             structure: structure.blocks().iter().map(ToString::to_string).collect(),
             omega: sol.omega.clone(),
             mu_curve: best.map(|h| h.mu_curve.clone()).unwrap_or_default(),
+            timing: Some(MusynTimingData {
+                k_step: sol.timing.k_step,
+                mu_sweep: sol.timing.mu_sweep,
+                fitting: sol.timing.fitting,
+            }),
         }),
         value: Value::Ss(sol.controller),
     })
 }
 
-/// Per-channel metrics of step responses (one response per input).
+/// Per-channel metrics of step responses (one response per input) of height `amplitude`.
 fn step_result(
     a: &CallArgs,
     g: &Ss,
     responses: &[statespace::time::TimeResponse],
+    amplitude: f64,
 ) -> Result<TimeResult, Failure> {
     // A stable loop whose DC gain is singular to working precision (a near pole-zero
     // cancellation at s = 0, e.g. an integrating weight in the controller) falls back to the
@@ -371,11 +427,15 @@ fn step_result(
         settling_time: Vec::new(),
         final_value: Vec::new(),
         perturbations: None,
+        amplitude: (amplitude != 1.0).then_some(amplitude),
+        u: None,
+        error_rms: None,
+        error_max: None,
     };
     for (j, r) in responses.iter().enumerate() {
         for i in 0..r.y.ncols() {
-            let y: Vec<f64> = (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect();
-            let final_value = dc.as_ref().map(|d| d[(i, j)]).filter(|v| v.is_finite());
+            let y: Vec<f64> = (0..r.y.nrows()).map(|k| amplitude * r.y[(k, i)]).collect();
+            let final_value = dc.as_ref().map(|d| amplitude * d[(i, j)]).filter(|v| v.is_finite());
             let opts = statespace::time::StepInfoOptions { final_value, ..Default::default() };
             let info = statespace::time::stepinfo(&r.t, &y, &opts).map_err(|e| fail(a, e))?;
             out.channels.push(format!(
@@ -403,7 +463,8 @@ fn uncertain_system(a: &CallArgs, name: &str) -> Result<uncertain::Uss, Failure>
 
 fn robstab(a: &CallArgs) -> Result<JobOutput, Failure> {
     let u = uncertain_system(a, "sys")?;
-    let r = uncertain::robstab(&u, &uncertain::RobustOptions::default()).map_err(|e| fail(a, e))?;
+    let opts = uncertain::RobustOptions { omega: grid(a, "omega")?, ..Default::default() };
+    let r = uncertain::robstab(&u, &opts).map_err(|e| fail(a, e))?;
     let worst = r
         .worst
         .iter()
@@ -432,6 +493,79 @@ fn robstab(a: &CallArgs) -> Result<JobOutput, Failure> {
             omega: r.sweep.omega.clone(),
             upper_curve: r.sweep.upper.clone(),
             lower_curve: r.sweep.lower.clone(),
+        }),
+    })
+}
+
+/// A positive finite real.
+fn positive(v: &Value, what: &str) -> Result<f64, String> {
+    let x = v.as_f64(what)?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{what} must be positive, found {x}"))
+    }
+}
+
+/// The frequency grid `[min, max, points]` of argument `name`, logarithmically spaced.
+fn grid(a: &CallArgs, name: &str) -> Result<Option<Vec<f64>>, Failure> {
+    a.opt(name, |v, w| {
+        let m = v.as_real(w)?;
+        let g: Vec<f64> = (0..m.nrows())
+            .flat_map(|i| (0..m.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| m[(i, j)])
+            .collect();
+        let [lo, hi, n] = g[..] else {
+            return Err(format!(
+                "{w} must be a grid [min, max, points], found {} numbers",
+                g.len()
+            ));
+        };
+        if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+            return Err(format!(
+                "{w}: the frequencies must satisfy 0 < min < max, found [{lo}, {hi}]"
+            ));
+        }
+        if n.fract() != 0.0 || n < 2.0 || n > tol::GRID_MAX_POINTS as f64 {
+            return Err(format!(
+                "{w}: the point count must be an integer from 2 to {}, found {n}",
+                tol::GRID_MAX_POINTS
+            ));
+        }
+        Ok(statespace::freq::logspace(lo.log10(), hi.log10(), n as usize))
+    })
+}
+
+fn robperf(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let u = uncertain_system(a, "sys")?;
+    let opts = uncertain::RobustOptions { omega: grid(a, "omega")?, ..Default::default() };
+    let r = uncertain::robperf(&u, &opts).map_err(|e| fail(a, e))?;
+    Ok(JobOutput {
+        value: Value::scalar(r.margin_lower),
+        result: JobResult::RobPerf(RobPerfResult {
+            margin_lower: r.margin_lower,
+            margin_upper: r.margin_upper,
+            mu_peak_upper: r.sweep.peak_upper,
+            mu_peak_lower: r.sweep.peak_lower,
+            critical_frequency: r.critical_frequency,
+            omega: r.sweep.omega.clone(),
+            mu_upper: r.sweep.upper.clone(),
+            mu_lower: r.sweep.lower.clone(),
+        }),
+    })
+}
+
+fn poles(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let g = system(a, "sys")?;
+    let sm = statespace::analysis::stability_margin(&g).map_err(|e| fail(a, e))?;
+    let max_real = sm.poles.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    let col = Mat::from_fn(sm.poles.len(), 1, |i, _| sm.poles[i]);
+    Ok(JobOutput {
+        value: Value::Complex(col),
+        result: JobResult::Poles(PolesResult {
+            poles: complex(&sm.poles),
+            stable: sm.stable,
+            max_real,
         }),
     })
 }
@@ -469,13 +603,16 @@ fn corners(u: &uncertain::Uss, p: f64) -> Vec<Vec<(String, f64)>> {
         .collect()
 }
 
-/// Step responses at every corner of each perturbation; the worst corner (unstable first,
-/// then largest overshoot over the channels) is reported per perturbation.
-fn perturbed_steps(
+/// Simulates one corner's system (and whether it is stable): its score and report entry.
+type CornerFn<'a> = dyn Fn(&Ss, bool) -> Result<(f64, PerturbedStep), Failure> + 'a;
+
+/// The responses at every corner of each perturbation; the worst corner of each (the
+/// largest `simulate` score, unstable corners scoring ∞) is reported.
+fn perturbed(
     a: &CallArgs,
     u: &uncertain::Uss,
     percents: &[f64],
-    grid: &[f64],
+    simulate: &CornerFn<'_>,
 ) -> Result<Vec<PerturbedStep>, Failure> {
     let mut out = Vec::with_capacity(percents.len());
     for &p in percents {
@@ -493,25 +630,13 @@ fn perturbed_steps(
                 .and_then(|x| x.to_ss())
                 .map_err(|e| fail(a, format!("at {p}% perturbation: {e}")))?;
             let stable = statespace::analysis::is_stable(&g).map_err(|e| fail(a, e))?;
-            let r = statespace::time::step(&g, Some(grid)).map_err(|e| fail(a, e))?;
-            let res = step_result(a, &g, &r)?;
-            let score = if stable {
-                res.overshoot.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max)
-            } else {
-                f64::INFINITY
-            };
+            let (score, mut entry) = simulate(&g, stable)?;
+            let score = if stable { score } else { f64::INFINITY };
             if best.as_ref().is_none_or(|(s, _)| score > *s) {
-                let entry = PerturbedStep {
-                    percent: p,
-                    values: c.iter().cloned().collect(),
-                    corners: cs.len(),
-                    stable,
-                    y: res.y,
-                    rise_time: res.rise_time,
-                    overshoot: res.overshoot,
-                    settling_time: res.settling_time,
-                    final_value: res.final_value,
-                };
+                entry.percent = p;
+                entry.values = c.iter().cloned().collect();
+                entry.corners = cs.len();
+                entry.stable = stable;
                 best = Some((score, entry));
             }
         }
@@ -522,19 +647,24 @@ fn perturbed_steps(
     Ok(out)
 }
 
-fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
-    let sys = &a.req("sys")?.value;
-    let percents = match a.named("perturb").map(|v| &v.value) {
+/// The `perturb:` percentages, if given.
+fn percents(a: &CallArgs) -> Result<Option<Vec<f64>>, Failure> {
+    Ok(match a.named("perturb").map(|v| (&v.value, v.span)) {
         None => None,
-        Some(Value::Percents(p)) => Some(p.clone()),
-        Some(Value::Percent(p)) => Some(vec![*p]),
-        Some(v) => {
+        Some((Value::Percents(p), _)) => Some(p.clone()),
+        Some((Value::Percent(p), _)) => Some(vec![*p]),
+        Some((v, span)) => {
             return Err(Failure::new(
-                a.req("perturb")?.span,
+                span,
                 format!("`perturb` must be a list of percents, found {}", v.describe()),
             ));
         }
-    };
+    })
+}
+
+fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let sys = &a.req("sys")?.value;
+    let percents = percents(a)?;
     let model = match &percents {
         Some(_) if !sys.atoms().is_empty() => Some(uncertain_system(a, "sys")?),
         _ => None,
@@ -542,6 +672,13 @@ fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
     let g = system(a, "sys")?;
     let t_final = a.opt("t_final", Value::as_f64)?;
     let samples = a.opt("samples", Value::as_usize)?;
+    let amplitude = a.opt("amplitude", Value::as_f64)?.unwrap_or(1.0);
+    if !(amplitude.is_finite() && amplitude != 0.0) {
+        return Err(Failure::new(
+            a.req("amplitude")?.span,
+            format!("`amplitude` must be finite and non-zero, found {amplitude}"),
+        ));
+    }
     let grid = match (t_final, samples) {
         (None, None) => None,
         (tf, n) => {
@@ -561,36 +698,168 @@ fn step(a: &CallArgs) -> Result<JobOutput, Failure> {
         }
     };
     let r = statespace::time::step(&g, grid.as_deref()).map_err(|e| fail(a, e))?;
-    let mut res = step_result(a, &g, &r)?;
+    let mut res = step_result(a, &g, &r, amplitude)?;
     if let (Some(p), Some(u)) = (&percents, &model) {
-        res.perturbations = Some(perturbed_steps(a, u, p, &res.t)?);
+        let t = res.t.clone();
+        let simulate = |g: &Ss, stable: bool| -> Result<(f64, PerturbedStep), Failure> {
+            let r = statespace::time::step(g, Some(&t)).map_err(|e| fail(a, e))?;
+            let res = step_result(a, g, &r, amplitude)?;
+            let score = if stable {
+                res.overshoot.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max)
+            } else {
+                f64::INFINITY
+            };
+            Ok((
+                score,
+                PerturbedStep {
+                    percent: 0.0,
+                    values: Default::default(),
+                    corners: 0,
+                    stable,
+                    y: res.y,
+                    rise_time: res.rise_time,
+                    overshoot: res.overshoot,
+                    settling_time: res.settling_time,
+                    final_value: res.final_value,
+                    error_rms: None,
+                    error_max: None,
+                },
+            ))
+        };
+        res.perturbations = Some(perturbed(a, u, p, &simulate)?);
     }
     Ok(JobOutput { result: JobResult::Time(res), value: Value::Opaque("step response") })
 }
 
-fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
-    let g = system(a, "sys")?;
-    let u = a.with("u", Value::as_real)?;
-    let t = a.with("t", Value::as_real)?;
-    if t.nrows() != 1 && t.ncols() != 1 {
+/// The simulation grid and input samples (samples × inputs) of an `lsim` call.
+fn lsim_input(a: &CallArgs, g: &Ss) -> Result<(Vec<f64>, Mat<f64>), Failure> {
+    let m = g.ninputs();
+    let u_arg = a.req("u")?;
+    let signals = match u_arg.value.nominal() {
+        Value::Signal(w) => Some(vec![w.clone()]),
+        Value::Signals(ws) => Some(ws.clone()),
+        _ => None,
+    };
+    let Some(signals) = signals else {
+        // Samples at given times: `lsim(sys, U, T)`.
+        let u = a.with("u", Value::as_real)?;
+        let t = a
+            .with("t", Value::as_real)
+            .map_err(|f| f.hint("write `lsim(G, U, T)` with one row of `U` per entry of `T`"))?;
+        if t.nrows() != 1 && t.ncols() != 1 {
+            return Err(Failure::new(
+                a.req("t")?.span,
+                format!("`t` must be a vector, found {}×{}", t.nrows(), t.ncols()),
+            ));
+        }
+        let t: Vec<f64> = (0..t.nrows())
+            .flat_map(|i| (0..t.ncols()).map(move |j| (i, j)))
+            .map(|(i, j)| t[(i, j)])
+            .collect();
+        // Accept u as samples×inputs or, for one input, as a row vector.
+        let u = if u.nrows() == 1 && u.ncols() == t.len() && m == 1 {
+            u.transpose().to_owned()
+        } else {
+            u
+        };
+        return Ok((t, u));
+    };
+    if signals.len() != m {
         return Err(Failure::new(
-            a.req("t")?.span,
-            format!("`t` must be a vector, found {}×{}", t.nrows(), t.ncols()),
+            u_arg.span,
+            format!("the system has {m} input(s) but `u` has {} signal(s)", signals.len()),
+        )
+        .hint("give one signal per input, in order: `u: [r, d]`"));
+    }
+    if let Some(k) = signals.iter().position(|w| !w.is_finite()) {
+        return Err(Failure::new(
+            u_arg.span,
+            format!("signal {} has a non-finite parameter", k + 1),
         ));
     }
-    let t: Vec<f64> = (0..t.nrows())
-        .flat_map(|i| (0..t.ncols()).map(move |j| (i, j)))
-        .map(|(i, j)| t[(i, j)])
-        .collect();
-    // Accept u as samples×inputs or, for one input, as a row vector.
-    let u = if u.nrows() == 1 && u.ncols() == t.len() && g.ninputs() == 1 {
-        u.transpose().to_owned()
-    } else {
-        u
+    let t_final = a
+        .with("t_final", Value::as_f64)
+        .map_err(|f| f.hint("signals are simulated on [0, t_final]: add `t_final: …`"))?;
+    if !(t_final.is_finite() && t_final > 0.0) {
+        return Err(Failure::new(
+            a.req("t_final")?.span,
+            format!("`t_final` must be positive, found {t_final}"),
+        ));
+    }
+    let steps = match (g.time(), a.opt("dt", Value::as_f64)?) {
+        (statespace::Time::Discrete { ts }, _) => (t_final / ts).floor(),
+        (_, Some(dt)) if dt.is_finite() && dt > 0.0 => (t_final / dt).round().max(1.0),
+        (_, Some(dt)) => {
+            return Err(Failure::new(
+                a.req("dt")?.span,
+                format!("`dt` must be positive, found {dt}"),
+            ));
+        }
+        (_, None) => (tol::LSIM_SAMPLES - 1) as f64,
     };
-    let r = statespace::time::lsim(&g, u.as_ref(), &t, None).map_err(|e| fail(a, e))?;
+    if steps + 1.0 > tol::LSIM_MAX_SAMPLES as f64 {
+        return Err(Failure::new(
+            a.span,
+            format!(
+                "{} samples are too many: at most {} per simulation",
+                steps + 1.0,
+                tol::LSIM_MAX_SAMPLES
+            ),
+        )
+        .hint("use a larger `dt` or a shorter `t_final`"));
+    }
+    let t = match g.time() {
+        statespace::Time::Discrete { ts } => (0..=steps as usize).map(|k| k as f64 * ts).collect(),
+        _ => statespace::time::linspace(0.0, t_final, steps as usize + 1),
+    };
+    let u = Mat::from_fn(t.len(), m, |k, j| signals[j].at(t[k]));
+    Ok((t, u))
+}
+
+/// RMS and largest absolute value of `y_i − r` per output channel.
+fn tracking_errors(y: &[Vec<f64>], r: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut rms = Vec::with_capacity(y.len());
+    let mut max = Vec::with_capacity(y.len());
+    for yi in y {
+        let n = yi.len().max(1) as f64;
+        let (sq, mx) = yi.iter().zip(r).fold((0.0, 0.0_f64), |(sq, mx), (y, r)| {
+            let e = y - r;
+            (sq + e * e, mx.max(e.abs()))
+        });
+        rms.push((sq / n).sqrt());
+        max.push(mx);
+    }
+    (rms, max)
+}
+
+fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
+    let sys = &a.req("sys")?.value;
+    let percents = percents(a)?;
+    let model = match &percents {
+        Some(_) if !sys.atoms().is_empty() => Some(uncertain_system(a, "sys")?),
+        _ => None,
+    };
+    let g = system(a, "sys")?;
+    let (t, u) = lsim_input(a, &g)?;
+    let reference = a.opt("reference", Value::as_usize)?;
+    if let Some(k) = reference
+        && k > g.ninputs()
+    {
+        return Err(Failure::new(
+            a.req("reference")?.span,
+            format!("`reference` = {k} but the system has {} input(s)", g.ninputs()),
+        ));
+    }
+    let r_samples: Option<Vec<f64>> =
+        reference.map(|k| (0..u.nrows()).map(|i| u[(i, k - 1)]).collect());
+    let simulate = |g: &Ss| -> Result<(Vec<f64>, Vec<Vec<f64>>), Failure> {
+        let r = statespace::time::lsim(g, u.as_ref(), &t, None).map_err(|e| fail(a, e))?;
+        let y = (0..r.y.ncols()).map(|i| (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect()).collect();
+        Ok((r.t, y))
+    };
+    let (t_out, y) = simulate(&g)?;
     let mut res = TimeResult {
-        t: r.t.clone(),
+        t: t_out,
         y: Vec::new(),
         channels: Vec::new(),
         rise_time: Vec::new(),
@@ -598,12 +867,57 @@ fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
         settling_time: Vec::new(),
         final_value: Vec::new(),
         perturbations: None,
+        amplitude: None,
+        u: Some((0..u.ncols()).map(|j| (0..u.nrows()).map(|k| u[(k, j)]).collect()).collect()),
+        error_rms: None,
+        error_max: None,
     };
-    for i in 0..r.y.ncols() {
-        let y: Vec<f64> = (0..r.y.nrows()).map(|k| r.y[(k, i)]).collect();
-        res.final_value.push(y.last().copied().unwrap_or(f64::NAN));
-        res.channels.push(g.output_names().get(i).cloned().unwrap_or_default());
-        res.y.push(y);
+    if let Some(r) = &r_samples {
+        let (rms, max) = tracking_errors(&y, r);
+        res.error_rms = Some(rms);
+        res.error_max = Some(max);
+    }
+    for (i, yi) in y.into_iter().enumerate() {
+        res.final_value.push(yi.last().copied().unwrap_or(f64::NAN));
+        res.channels
+            .push(g.output_names().get(i).cloned().unwrap_or_else(|| format!("y{}", i + 1)));
+        res.y.push(yi);
+    }
+    if let (Some(p), Some(um)) = (&percents, &model) {
+        let corner = |g: &Ss, stable: bool| -> Result<(f64, PerturbedStep), Failure> {
+            let (_, y) = simulate(g)?;
+            let (rms, max) = match &r_samples {
+                Some(r) => {
+                    let (rms, max) = tracking_errors(&y, r);
+                    (Some(rms), Some(max))
+                }
+                None => (None, None),
+            };
+            // Worst corner: the largest tracking error, or without a reference the largest
+            // output magnitude.
+            let score = match &max {
+                Some(m) => m.iter().copied().fold(0.0, f64::max),
+                None => y.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs())),
+            };
+            let score = if stable && score.is_finite() { score } else { f64::INFINITY };
+            Ok((
+                score,
+                PerturbedStep {
+                    percent: 0.0,
+                    values: Default::default(),
+                    corners: 0,
+                    stable,
+                    final_value: y.iter().map(|v| v.last().copied().unwrap_or(f64::NAN)).collect(),
+                    y,
+                    rise_time: Vec::new(),
+                    overshoot: Vec::new(),
+                    settling_time: Vec::new(),
+                    error_rms: rms,
+                    error_max: max,
+                },
+            ))
+        };
+        res.perturbations = Some(perturbed(a, um, p, &corner)?);
     }
     Ok(JobOutput { result: JobResult::Time(res), value: Value::Opaque("time response") })
 }

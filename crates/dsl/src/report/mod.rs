@@ -143,6 +143,12 @@ pub enum JobResult {
     RobStab(RobStabResult),
     /// `musyn`.
     Musyn(MusynResult),
+    /// `codegen` (an `export` binding).
+    Codegen(CodegenResult),
+    /// `robperf`.
+    RobPerf(RobPerfResult),
+    /// `poles`.
+    Poles(PolesResult),
 }
 
 /// One D-K iteration of `musyn`.
@@ -160,6 +166,23 @@ pub struct MusynIteration {
     pub fit_orders: Vec<usize>,
     /// States of the iteration's controller.
     pub controller_order: usize,
+    /// Wall-clock seconds of the iteration (all steps).
+    pub seconds: f64,
+    /// Frequencies of the iteration's μ curve (rad/s; the solution's grid).
+    pub omega: Vec<f64>,
+    /// μ upper bound of the iteration's closed loop on `omega`.
+    pub mu: Vec<f64>,
+}
+
+/// Seconds spent in each step of a D-K iteration, summed over the iterations.
+#[derive(Clone, Debug, Serialize)]
+pub struct MusynTimingData {
+    /// Scaled plants and H∞ syntheses.
+    pub k_step: f64,
+    /// Closed loops and μ sweeps.
+    pub mu_sweep: f64,
+    /// D-scale fits.
+    pub fitting: f64,
 }
 
 /// `musyn`.
@@ -190,6 +213,8 @@ pub struct MusynResult {
     pub omega: Vec<f64>,
     /// μ upper bound of the best iteration on `omega`.
     pub mu_curve: Vec<f64>,
+    /// Seconds per step, as the synthesis reports them.
+    pub timing: Option<MusynTimingData>,
 }
 
 /// `hinfnorm`.
@@ -324,10 +349,24 @@ pub struct TimeResult {
     pub settling_time: Vec<f64>,
     /// Final value per channel: the DC gain of a stable system, else the last sample.
     pub final_value: Vec<f64>,
-    /// `step(…, perturb: […])` only: one response and metric set per perturbation (the
-    /// fields above are then the nominal response).
+    /// `step(…, perturb: […])` and `lsim(…, perturb: […])` only: one response per
+    /// perturbation (the fields above are then the nominal response).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub perturbations: Option<Vec<PerturbedStep>>,
+    /// `step(…, amplitude: a)`: the step height (responses and final values are scaled by it,
+    /// overshoot stays in percent of the final value).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    /// `lsim` only: one row of input samples per system input (on `t`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u: Option<Vec<Vec<f64>>>,
+    /// `lsim(…, reference: k)` only: RMS over `t` of the tracking error `y_i − u_k`, per
+    /// output channel.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_rms: Option<Vec<f64>>,
+    /// `lsim(…, reference: k)` only: largest `|y_i − u_k|` over `t`, per output channel.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_max: Option<Vec<f64>>,
 }
 
 /// The step response at one structural perturbation (see `docs/dsl.md`, `step`).
@@ -351,6 +390,12 @@ pub struct PerturbedStep {
     pub settling_time: Vec<f64>,
     /// Final value per channel.
     pub final_value: Vec<f64>,
+    /// `lsim(…, reference: k)` only: RMS tracking error per output channel.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_rms: Option<Vec<f64>>,
+    /// `lsim(…, reference: k)` only: largest absolute tracking error per output channel.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_max: Option<Vec<f64>>,
 }
 
 /// The destabilising value of one atom, in its own units.
@@ -388,4 +433,90 @@ pub struct RobStabResult {
     pub upper_curve: Vec<f64>,
     /// μ lower bound at each frequency.
     pub lower_curve: Vec<f64>,
+}
+
+/// `codegen`: a controller discretized, realized and generated as code (an `export`
+/// binding). The CLI writes [`CodegenResult::contents`] under `--out DIR/`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CodegenResult {
+    /// Identifier prefix of the generated code (C functions, Rust module, MATLAB variable).
+    pub name: String,
+    /// Sample time in seconds.
+    pub ts: f64,
+    /// Discretization method: `"zoh"`, `"foh"` or `"tustin"`.
+    pub method: String,
+    /// Tustin pre-warping frequency (rad/s), when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prewarp: Option<f64>,
+    /// The realization asked for: `"balanced"`, `"modal"` or `"as_is"`.
+    pub realization: String,
+    /// The realization computed (differs after a fallback, e.g. balanced → modal for a
+    /// controller with unstable poles).
+    pub realization_used: String,
+    /// Why the requested realization was not used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub realization_fallback: Option<String>,
+    /// 2-norm condition number of the realization's state transformation.
+    pub realization_condition: f64,
+    /// `"double"` or `"single"`.
+    pub precision: String,
+    /// Poles of the discrete controller (`z` plane) as `[re, im]`.
+    pub poles_discrete: Vec<Complex>,
+    /// The sample-time check: Nyquist frequency ≥ margin × fastest controller pole.
+    pub nyquist_ok: bool,
+    /// Magnitude of the fastest continuous controller pole (rad/s).
+    pub fastest_pole_rad_s: f64,
+    /// Nyquist frequency `π/ts` (rad/s).
+    pub nyquist_rad_s: f64,
+    /// Largest relative deviation `σ̄(K_d(e^{jωts}) − K(jω))/σ̄(K(jω))` of the discrete
+    /// controller from the continuous one, over the controller's working band (up to
+    /// Nyquist / margin), as `export::discretize` reports it.
+    pub deviation: f64,
+    /// The same deviation over the whole grid up to Nyquist.
+    pub deviation_to_nyquist: f64,
+    /// Output limits, when `umin:`/`umax:` were given (`null` for no limit on a side).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub saturation: Option<[f64; 2]>,
+    /// Discretization warnings (coarse sample time, unstable controller, …).
+    pub warnings: Vec<String>,
+    /// Generated files by format: `"c"`, `"h"`, `"rust"`, `"json"`, `"m"` → file name.
+    pub files: BTreeMap<String, String>,
+    /// File name → file text (not serialized: the CLI writes them).
+    #[serde(skip)]
+    pub contents: BTreeMap<String, String>,
+}
+
+/// `robperf`: robust performance margin (μ with the uncertainty blocks and one full
+/// performance block from the system's outputs to its inputs).
+#[derive(Clone, Debug, Serialize)]
+pub struct RobPerfResult {
+    /// `1/mu_peak_upper`: performance ‖·‖∞ < 1/margin is guaranteed for all perturbations of
+    /// normalised size < margin (`null` = ∞).
+    pub margin_lower: f64,
+    /// `1/mu_peak_lower`: a perturbation of this size violates the bound (`null` = ∞).
+    pub margin_upper: f64,
+    /// Peak μ upper bound over frequency.
+    pub mu_peak_upper: f64,
+    /// Peak μ lower bound over frequency.
+    pub mu_peak_lower: f64,
+    /// Frequency of the peak upper bound (rad/s).
+    pub critical_frequency: f64,
+    /// Frequencies of the μ curves (rad/s).
+    pub omega: Vec<f64>,
+    /// μ upper bound at each frequency.
+    pub mu_upper: Vec<f64>,
+    /// μ lower bound at each frequency.
+    pub mu_lower: Vec<f64>,
+}
+
+/// `poles`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PolesResult {
+    /// The poles as `[re, im]` (nominal poles of an uncertain system).
+    pub poles: Vec<Complex>,
+    /// Continuous time: every pole in the open left half plane; discrete: inside the unit
+    /// circle.
+    pub stable: bool,
+    /// Largest real part (`null` = −∞ for a system without states).
+    pub max_real: f64,
 }

@@ -28,7 +28,7 @@ pub struct Ident {
 /// A top-level item.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
-    /// `let|param|plant|weight|delta|design NAME = EXPR`.
+    /// `let|param|plant|weight|delta|design|export NAME = EXPR`.
     Binding(Binding),
     /// `interconnect NAME { … }`.
     Interconnect(Interconnect),
@@ -67,6 +67,8 @@ pub enum BindingKind {
     Delta,
     /// `design`: a controller produced by a synthesis or reduction job.
     Design,
+    /// `export`: a controller exported as code (a `codegen(…)` job).
+    Export,
 }
 
 impl BindingKind {
@@ -79,6 +81,7 @@ impl BindingKind {
             BindingKind::Weight => "weight",
             BindingKind::Delta => "delta",
             BindingKind::Design => "design",
+            BindingKind::Export => "export",
         }
     }
 }

@@ -30,6 +30,7 @@ pub(crate) enum Keyword {
     Weight,
     Delta,
     Design,
+    Export,
     Interconnect,
 }
 
@@ -42,6 +43,7 @@ impl Keyword {
             "weight" => Keyword::Weight,
             "delta" => Keyword::Delta,
             "design" => Keyword::Design,
+            "export" => Keyword::Export,
             "interconnect" => Keyword::Interconnect,
             _ => return None,
         })
@@ -55,6 +57,7 @@ impl Keyword {
             Keyword::Weight => "weight",
             Keyword::Delta => "delta",
             Keyword::Design => "design",
+            Keyword::Export => "export",
             Keyword::Interconnect => "interconnect",
         }
     }
@@ -104,6 +107,7 @@ impl TokKind {
                 Keyword::Weight => "keyword `weight`",
                 Keyword::Delta => "keyword `delta`",
                 Keyword::Design => "keyword `design`",
+                Keyword::Export => "keyword `export`",
                 Keyword::Interconnect => "keyword `interconnect`",
             },
             TokKind::Number(_) => "a number",

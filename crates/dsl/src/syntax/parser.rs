@@ -290,11 +290,12 @@ impl<'s> Parser<'s> {
             TokKind::Keyword(Keyword::Weight) => BindingKind::Weight,
             TokKind::Keyword(Keyword::Delta) => BindingKind::Delta,
             TokKind::Keyword(Keyword::Design) => BindingKind::Design,
+            TokKind::Keyword(Keyword::Export) => BindingKind::Export,
             TokKind::Ident if self.peek2().kind == TokKind::Eq => {
                 let name = self.text(t.span).to_owned();
                 self.error(
                     Diagnostic::error(t.span, format!("missing binding keyword before `{name}`"))
-                        .with_hint(format!("write `let {name} = …` (or `param`, `plant`, `weight`, `delta`, `design`)")),
+                        .with_hint(format!("write `let {name} = …` (or `param`, `plant`, `weight`, `delta`, `design`, `export`)")),
                 );
                 return None;
             }
@@ -303,7 +304,7 @@ impl<'s> Parser<'s> {
                 return None;
             }
             _ => {
-                self.expected("a statement (`let`, `param`, `plant`, `weight`, `delta`, `design` or `interconnect`)");
+                self.expected("a statement (`let`, `param`, `plant`, `weight`, `delta`, `design`, `export` or `interconnect`)");
                 return None;
             }
         };
