@@ -429,6 +429,7 @@ fn step_result(
         perturbations: None,
         amplitude: (amplitude != 1.0).then_some(amplitude),
         u: None,
+        reference: None,
         error_rms: None,
         error_max: None,
     };
@@ -869,6 +870,7 @@ fn lsim(a: &CallArgs) -> Result<JobOutput, Failure> {
         perturbations: None,
         amplitude: None,
         u: Some((0..u.ncols()).map(|j| (0..u.nrows()).map(|k| u[(k, j)]).collect()).collect()),
+        reference,
         error_rms: None,
         error_max: None,
     };

@@ -360,6 +360,9 @@ pub struct TimeResult {
     /// `lsim` only: one row of input samples per system input (on `t`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub u: Option<Vec<Vec<f64>>>,
+    /// `lsim(…, reference: k)` only: the 1-based index `k` of the input that is the reference.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<usize>,
     /// `lsim(…, reference: k)` only: RMS over `t` of the tracking error `y_i − u_k`, per
     /// output channel.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -8,25 +8,16 @@ use super::super::data::{field, file_stem, list, nums_at, rows_at};
 use super::super::md::num;
 use super::super::svg::{HLine, Line, Plot, Scale, Series};
 use super::{GREY, OLIVE};
-use crate::tol::REFERENCE_MATCH_REL;
 
-/// The reference trace of an `lsim` result: input `reference` (1-based) of `u` when the
-/// report names it, else the input whose distance to the first output matches the reported
-/// `error_max` (see [`REFERENCE_MATCH_REL`]).
+/// The reference trace of an `lsim` result: input `reference` (1-based) of `u`, as the report
+/// names it (`lsim(…, reference: k)`); `None` without a reference.
 pub(super) fn reference(r: &Value) -> Option<(usize, Vec<f64>)> {
     let t = nums_at(r, "t");
     // One row per input, each on `t`.
     let u: Vec<Vec<f64>> = rows_at(r, "u").into_iter().filter(|row| row.len() == t.len()).collect();
-    if let Some(k) = r.get("reference").and_then(Value::as_u64) {
-        let k = usize::try_from(k).ok().filter(|k| *k >= 1 && *k <= u.len())?;
-        return Some((k, u[k - 1].clone()));
-    }
-    let e = nums_at(r, "error_max").first().copied().filter(|e| e.is_finite())?;
-    let y = rows_at(r, "y").into_iter().next()?;
-    u.iter().enumerate().find_map(|(k, uk)| {
-        let m = y.iter().zip(uk).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        ((m - e).abs() <= REFERENCE_MATCH_REL * e.abs().max(1.0)).then(|| (k + 1, uk.clone()))
-    })
+    let k = r.get("reference").and_then(Value::as_u64)?;
+    let k = usize::try_from(k).ok().filter(|k| *k >= 1 && *k <= u.len())?;
+    Some((k, u[k - 1].clone()))
 }
 
 pub(super) fn pct_label(p: &Value) -> String {
@@ -140,18 +131,18 @@ mod tests {
     use serde_json::json;
 
     #[test]
-    fn reference_named_or_inferred_from_the_error() {
+    fn reference_is_the_named_input() {
         let mut r = json!({"t": [0, 1, 2], "y": [[0, 0.5, 0.9]], "u": [[0, 0.1, 0], [1, 1, 1]],
             "error_max": [1.0]});
-        // |y − u₂| peaks at 1 (t = 0); |y − u₁| at 0.9.
-        assert_eq!(reference(&r), Some((2, vec![1.0, 1.0, 1.0])));
-        r["error_max"] = json!([0.9]);
-        assert_eq!(reference(&r).map(|x| x.0), Some(1));
-        r["error_max"] = json!([0.7]);
+        // Without `reference` there is no reference trace (nothing is guessed).
         assert_eq!(reference(&r), None);
         r["reference"] = json!(2);
-        assert_eq!(reference(&r).map(|x| x.0), Some(2));
+        assert_eq!(reference(&r), Some((2, vec![1.0, 1.0, 1.0])));
+        r["reference"] = json!(1);
+        assert_eq!(reference(&r).map(|x| x.0), Some(1));
         r["reference"] = json!(3);
+        assert_eq!(reference(&r), None);
+        r["reference"] = json!(0);
         assert_eq!(reference(&r), None);
     }
 }
