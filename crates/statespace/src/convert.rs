@@ -8,6 +8,13 @@
 //!    b_j = e_1,\quad c_{ij} = \text{coefficients of } n_{ij}(s) - D_{ij}\, d_j(s), $$
 //! stacks the columns block-diagonally and removes what is not minimal with
 //! [`minreal`](crate::minreal::minreal) (Kailath, *Linear Systems*, 1980, §2.1 and §6.4).
+//! Before that, each entry's common zero/pole factors are cancelled on the roots
+//! ([`Tf::minreal`], relative tolerance [`TF_CANCEL`](crate::tol::TF_CANCEL)): the orthogonal
+//! staircase finds a cancellation in a canonical form of degree `n` only to about
+//! `ε·(‖A‖/σ)^n` (the Krylov chain of the companion matrix), which for degree ≈ 10 and poles
+//! spread over two decades is above its `√ε` rank tolerance, while the roots of the
+//! balanced companion matrices are accurate to `O(ε)` relative for simple roots. The staircase
+//! then only removes what the columns' shared denominators and the MIMO structure leave.
 //!
 //! **ss → tf** works entry by entry: the minimal realization `(A_r, b, c, d)` of
 //! `(A, b_j, c_i, d_ij)`, then `den = det(sI − A_r)` from the eigenvalues of `A_r`, and
@@ -62,12 +69,13 @@ fn same_den(p: &Poly, q: &Poly) -> bool {
 ///
 /// # Errors
 /// * [`SsError::Improper`] for an entry with `deg num > deg den`.
-/// * [`SsError::NoConvergence`] if the final minimal realization fails.
+/// * [`SsError::NoConvergence`] if a root computation or the final minimal realization fails.
 ///
 /// # Method
-/// Controller canonical form per column over the column's common denominator (module
-/// documentation), then [`minreal`] with its default tolerance. The time domain and the
-/// signal names are kept.
+/// Common zero/pole factors of each entry cancelled by [`Tf::minreal`] (default tolerance),
+/// controller canonical form per column over the column's common denominator (module
+/// documentation), then [`minreal`] with its default tolerance (which equilibrates the
+/// realization first). The time domain and the signal names are kept.
 ///
 /// # Numerical aspects
 /// Canonical forms are poorly conditioned for high degrees (their entries are polynomial
@@ -93,6 +101,11 @@ pub fn tf_to_ss(tf: &Tf) -> Result<Ss> {
             });
         }
     }
+    // Common zero/pole factors of an entry are cancelled on its roots first: the staircase
+    // would have to find them in a canonical form whose Krylov chain amplifies rounding by
+    // (‖A‖/σ)^k, while the roots of the (balanced) companion matrices are accurate.
+    let reduced = tf.minreal(0.0)?.tf;
+    let tf = &reduced;
     // Per column: (A_j, C_j (p×n_j), D column).
     let mut blocks: Vec<(Mat<f64>, Mat<f64>)> = Vec::with_capacity(m);
     let mut d = Mat::<f64>::zeros(p, m);

@@ -53,7 +53,7 @@ pub struct Minreal {
     pub removed_uncontrollable: usize,
     /// Number of unobservable states removed (among the controllable ones).
     pub removed_unobservable: usize,
-    /// The absolute rank tolerance that was used.
+    /// The absolute rank tolerance that was used (on the equilibrated realization).
     pub tol: f64,
     /// Smallest singular value counted as nonzero in either staircase (`∞` if none).
     pub smallest_kept: f64,
@@ -85,6 +85,73 @@ fn apply(a: &mut Mat<f64>, b: &mut Mat<f64>, z: &mut Mat<f64>, off: usize, u: Ma
     b.as_mut().subrows_mut(off, k).copy_from(u.transpose() * brows.as_ref());
     let zc = z.as_ref().subcols(off, k).to_owned();
     z.as_mut().subcols_mut(off, k).copy_from(zc.as_ref() * u);
+}
+
+/// Diagonal equilibration of the system matrix `S = [A B; C 0]` by a state scaling
+/// `T = diag(t)`, `t_i` powers of 2: returns `(T⁻¹AT, T⁻¹B, CT)`.
+///
+/// Parlett–Reinsch sweeps as in LAPACK `dgebal` (the 2-norms and the acceptance factor
+/// [`linalg::tol::BALANCE_FACTOR`] of LAPACK 3.5), but with SLICOT `TB01ID`'s system-matrix
+/// norms: the "column" of state `i` is column `i` of `[A; C]` and its "row" is row `i` of
+/// `[A B]`, diagonal excluded, so that `B` and `C` are balanced against `A` too. A state whose
+/// row or column is zero is left alone. Powers of 2 scale without rounding, so the result is
+/// exactly a realization of the same transfer matrix. The sweeps stop when none changes a
+/// scale, or after [`linalg::tol::BALANCE_MAX_SWEEPS`] (any scaling is valid: it only
+/// conditions the rank decisions that follow).
+fn equilibrate(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    const RADIX: f64 = 2.0;
+    let (mut a, mut b, mut c) = (a.to_owned(), b.to_owned(), c.to_owned());
+    let n = a.nrows();
+    // Keep every scale factor (and so every entry) far from over/underflow, as dgebal's SFMIN.
+    let limit = 1.0 / (f64::MIN_POSITIVE / f64::EPSILON).sqrt();
+    let mut t = vec![1.0_f64; n];
+    for _ in 0..linalg::tol::BALANCE_MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let col2: f64 = (0..n).filter(|&k| k != i).map(|k| a[(k, i)] * a[(k, i)]).sum::<f64>()
+                + (0..c.nrows()).map(|k| c[(k, i)] * c[(k, i)]).sum::<f64>();
+            let row2: f64 = (0..n).filter(|&k| k != i).map(|k| a[(i, k)] * a[(i, k)]).sum::<f64>()
+                + (0..b.ncols()).map(|k| b[(i, k)] * b[(i, k)]).sum::<f64>();
+            let (mut col, mut row) = (col2.sqrt(), row2.sqrt());
+            if col == 0.0 || row == 0.0 {
+                continue;
+            }
+            let before = col + row;
+            let mut f = 1.0_f64;
+            while col < row / RADIX && f * t[i] < limit {
+                (f, col, row) = (f * RADIX, col * RADIX, row / RADIX);
+            }
+            while col >= row * RADIX && f * t[i] > 1.0 / limit {
+                (f, col, row) = (f / RADIX, col / RADIX, row * RADIX);
+            }
+            if col + row >= linalg::tol::BALANCE_FACTOR * before {
+                continue;
+            }
+            changed = true;
+            t[i] *= f;
+            // Column i of [A; C] times f, row i of [A B] divided by f.
+            for k in 0..n {
+                a[(k, i)] *= f;
+            }
+            for k in 0..c.nrows() {
+                c[(k, i)] *= f;
+            }
+            for k in 0..n {
+                a[(i, k)] /= f;
+            }
+            for k in 0..b.ncols() {
+                b[(i, k)] /= f;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (a, b, c)
 }
 
 /// Core staircase with an absolute tolerance already resolved.
@@ -219,8 +286,11 @@ pub fn controllable_staircase(
 /// * `tol` — absolute rank tolerance on singular values.
 ///
 /// # Tolerances
-/// `tol ≤ 0` → `√ε·max(‖A‖_F, ‖B‖_F, ‖C‖_F)`, as MATLAB's `minreal` (see
-/// [`STAIRCASE_RANK`](crate::tol::STAIRCASE_RANK)).
+/// `tol` applies to the equilibrated realization (see Method). `tol ≤ 0` →
+/// `√ε·max(‖A_s‖_F, ‖B_s‖_F, ‖C_s‖_F)` over the *equilibrated* blocks, as MATLAB's `minreal`
+/// (see [`STAIRCASE_RANK`](crate::tol::STAIRCASE_RANK)). Relative to the unscaled `‖A‖_F`, the
+/// tolerance of a high-degree canonical form (entries 1 to ~10⁸) would exceed its unit
+/// couplings and remove controllable, observable states.
 /// Raise it to also remove modes that are only nearly uncontrollable or unobservable (near
 /// pole–zero cancellations); lower it to keep weakly coupled modes.
 ///
@@ -229,7 +299,9 @@ pub fn controllable_staircase(
 /// * [`SsError::NoConvergence`] if an SVD fails.
 ///
 /// # Method
-/// [`controllable_staircase`] on `(A, B)` keeps the controllable part `(A_c, B_c, C Z_c)`;
+/// First the system matrix `[A B; C 0]` is equilibrated by a diagonal state scaling of powers
+/// of 2 (SLICOT `TB01ID`, as `TB01PD` does with `EQUIL = 'S'`; exact, so the transfer matrix
+/// is unchanged). Then [`controllable_staircase`] on `(A, B)` keeps the controllable part `(A_c, B_c, C Z_c)`;
 /// the staircase of its dual `(A_cᵀ, (C Z_c)ᵀ)` keeps the observable part of that (Varga 1981,
 /// as SLICOT TB01PD with `JOB = 'M'`). The transfer matrix `C(sI−A)⁻¹B + D` is unchanged.
 ///
@@ -250,7 +322,11 @@ pub fn controllable_staircase(
 #[doc(alias = "tb01pd")]
 pub fn minreal(sys: &Ss, tol: f64) -> Result<Minreal> {
     check_tol(tol)?;
-    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    // Equilibrate first: canonical forms of high degree carry polynomial coefficients of
+    // wildly different sizes, and a tolerance relative to ‖A‖ would then swamp the unit
+    // couplings that make the realization controllable and observable.
+    let (a, b, c) = equilibrate(sys.a(), sys.b(), sys.c());
+    let (a, b, c) = (a.as_ref(), b.as_ref(), c.as_ref());
     let n = a.nrows();
     let tol =
         if tol > 0.0 { tol } else { default_tol(a.norm_l2().max(b.norm_l2()).max(c.norm_l2())) };
@@ -284,25 +360,13 @@ pub fn minreal(sys: &Ss, tol: f64) -> Result<Minreal> {
 pub(crate) mod tests {
     use super::*;
     use faer::c64;
-    use faer::linalg::solvers::Solve;
     use proptest::prelude::*;
     use rand::Rng;
     use testkit::strategies::{random_mat, random_orthogonal, random_stable, rng};
 
     /// `C(sI − A)⁻¹B + D` by a dense complex LU solve.
     pub(crate) fn freq(sys: &Ss, s: c64) -> Mat<c64> {
-        let n = sys.nstates();
-        let m = Mat::<c64>::from_fn(n, n, |i, j| {
-            let d = if i == j { s } else { c64::new(0.0, 0.0) };
-            d - c64::new(sys.a()[(i, j)], 0.0)
-        });
-        let b = Mat::<c64>::from_fn(n, sys.ninputs(), |i, j| c64::new(sys.b()[(i, j)], 0.0));
-        let x = m.partial_piv_lu().solve(&b);
-        let c = Mat::<c64>::from_fn(sys.noutputs(), n, |i, j| c64::new(sys.c()[(i, j)], 0.0));
-        let d = Mat::<c64>::from_fn(sys.noutputs(), sys.ninputs(), |i, j| {
-            c64::new(sys.d()[(i, j)], 0.0)
-        });
-        &c * &x + d
+        crate::norm::dense_response(sys, s)
     }
 
     pub(crate) fn max_diff(x: &Mat<c64>, y: &Mat<c64>) -> f64 {

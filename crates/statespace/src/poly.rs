@@ -303,7 +303,8 @@ impl Poly {
         for i in 1..d {
             comp[(i, i - 1)] = 1.0;
         }
-        balance_in_place(&mut comp);
+        // Parlett–Reinsch balancing by powers of two (exact: the eigenvalues are unchanged).
+        let comp = linalg::balance::balance(comp.as_ref(), linalg::balance::BalanceJob::Scale)?.a;
         let ev = comp.eigenvalues().map_err(|_| SsError::NoConvergence {
             what: format!("eigenvalues of the {d}×{d} companion matrix"),
         })?;
@@ -345,56 +346,6 @@ impl Poly {
             }
         }
         out
-    }
-}
-
-/// Parlett–Reinsch diagonal balancing by powers of two (no permutations): repeatedly scales
-/// row and column `i` by `f` and `1/f` so their off-diagonal 1-norms become comparable. The
-/// eigenvalues are unchanged exactly (powers of two scale without rounding).
-fn balance_in_place(a: &mut Mat<f64>) {
-    const RADIX: f64 = 2.0;
-    // Parlett–Reinsch stop criterion: rescale only if it reduces the row+column norm by 5%.
-    const GAIN: f64 = 0.95;
-    let n = a.nrows();
-    let mut converged = false;
-    let mut sweeps = 0;
-    while !converged && sweeps < 100 {
-        converged = true;
-        sweeps += 1;
-        for i in 0..n {
-            let mut c = 0.0;
-            let mut r = 0.0;
-            for j in 0..n {
-                if j != i {
-                    c += a[(j, i)].abs();
-                    r += a[(i, j)].abs();
-                }
-            }
-            if c == 0.0 || r == 0.0 {
-                continue;
-            }
-            let s = c + r;
-            let mut f = 1.0;
-            let mut cc = c;
-            let mut rr = r;
-            while cc < rr / RADIX {
-                cc *= RADIX;
-                rr /= RADIX;
-                f *= RADIX;
-            }
-            while cc >= rr * RADIX {
-                cc /= RADIX;
-                rr *= RADIX;
-                f /= RADIX;
-            }
-            if (cc + rr) < GAIN * s {
-                converged = false;
-                for j in 0..n {
-                    a[(i, j)] /= f;
-                    a[(j, i)] *= f;
-                }
-            }
-        }
     }
 }
 

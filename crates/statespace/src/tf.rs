@@ -41,6 +41,22 @@ pub struct TfMinreal {
     pub tol: f64,
 }
 
+/// `names` as strings, checked to be `count` of them (`what` is "input" or "output").
+fn checked_names<S: Into<String>>(
+    names: impl IntoIterator<Item = S>,
+    count: usize,
+    what: &str,
+) -> Result<Vec<String>> {
+    let names: Vec<String> = names.into_iter().map(Into::into).collect();
+    if names.len() != count {
+        return Err(SsError::Dimension(format!(
+            "{} {what} names given for a transfer matrix with {count} {what}s",
+            names.len()
+        )));
+    }
+    Ok(names)
+}
+
 fn check_time(time: Time) -> Result<()> {
     match time {
         Time::Discrete { ts } if !(ts.is_finite() && ts > 0.0) => Err(SsError::BadSampleTime(ts)),
@@ -300,15 +316,7 @@ impl Tf {
         mut self,
         names: impl IntoIterator<Item = S>,
     ) -> Result<Tf> {
-        let names: Vec<String> = names.into_iter().map(Into::into).collect();
-        if names.len() != self.ninputs {
-            return Err(SsError::Dimension(format!(
-                "{} input names given for a transfer matrix with {} inputs",
-                names.len(),
-                self.ninputs
-            )));
-        }
-        self.inputs = names;
+        self.inputs = checked_names(names, self.ninputs, "input")?;
         Ok(self)
     }
 
@@ -320,15 +328,7 @@ impl Tf {
         mut self,
         names: impl IntoIterator<Item = S>,
     ) -> Result<Tf> {
-        let names: Vec<String> = names.into_iter().map(Into::into).collect();
-        if names.len() != self.noutputs() {
-            return Err(SsError::Dimension(format!(
-                "{} output names given for a transfer matrix with {} outputs",
-                names.len(),
-                self.noutputs()
-            )));
-        }
-        self.outputs = names;
+        self.outputs = checked_names(names, self.noutputs(), "output")?;
         Ok(self)
     }
 

@@ -77,7 +77,10 @@ pub const TF_CANCEL: f64 = 1.490_116_119_384_765_6e-8;
 /// is computed with an error of `ε·‖A‖` amplified by `‖A‖/σ`, where `σ` is the smallest
 /// genuine singular value met earlier in the staircase (single-output chains make `σ` small);
 /// 370·ε·‖A‖ was observed at n = 5 in the randomized tests. √ε leaves room for that while
-/// keeping any mode whose coupling is above 10⁻⁸ relative.
+/// keeping any mode whose coupling is above 10⁻⁸ relative. `minreal` measures the norms on the
+/// realization after its `TB01ID`-style equilibration: controller canonical forms of degree
+/// ≈ 10 have entries from 1 to 10⁸, and `√ε·‖A‖_F` of the unscaled form (≈ 1.5 for the
+/// degree-12 loop of `tests/robustness_regressions.rs`) removed every state.
 pub const STAIRCASE_RANK: f64 = 1.490_116_119_384_765_6e-8;
 
 /// A discrete model's `lsim` grid must have spacing `ts` to this relative tolerance
@@ -120,6 +123,18 @@ pub const HINF_REL_TOL: f64 = 1e-10;
 /// bound), and the iteration stops when no test frequency raises the lower bound. Eigenvalues
 /// of lightly damped modes (`|Re λ| ≈ ζω`) are outside the band unless `ζω < √ε‖H‖`.
 pub const HINF_IMAG_AXIS: f64 = 1.490_116_119_384_765_6e-8;
+
+/// Stability-boundary test of `hinfnorm`: a pole `λ` is on the imaginary axis when
+/// `|Re λ| ≤ HINF_POLE_AXIS · max(1, |λ|)` (on the unit circle when
+/// `||λ| − 1| ≤ HINF_POLE_AXIS · max(1, |λ|)`), and the norm is then infinite.
+/// Reason: the QR algorithm computes an eigenvalue with an error of about `ε·κ(λ)·‖A‖`, where
+/// for the well-separated poles of balanced models `κ(λ)·‖A‖` is of the order of `|λ|` (Bruinsma
+/// & Steinbuch and SLICOT `AB13DD` likewise test the poles relative to their own size); 1000·ε
+/// allows condition numbers up to 10³ beyond that. A test relative to `‖A‖` instead
+/// (like [`STABILITY`]) declares a slow stable pole such as the `−10⁻⁶` of the weight
+/// `0.5(10s + 1)/(10s + 10⁻⁵)` "on the axis" as soon as `‖A‖ ≳ 10⁷`, turning a finite norm into ∞.
+/// The floor `1` treats poles within `HINF_POLE_AXIS` of `s = 0` (`z = 1`) as exact integrators.
+pub const HINF_POLE_AXIS: f64 = 1000.0 * EPS;
 
 /// Iteration limit of the Bruinsma–Steinbuch H∞ iteration (SLICOT `AB13DD` uses 30). The
 /// iteration converges quadratically, typically in 2–5 steps; the limit only guards against

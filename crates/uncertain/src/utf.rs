@@ -52,6 +52,9 @@ fn certain_value(c: &Uss) -> Option<f64> {
 ///   1×1 static [`Uss`] such as a [`crate::ureal`] or an expression in ureals.
 /// * `den` — denominator coefficients `a_0 … a_n`.
 ///
+/// A numerator whose coefficients are all certain zeros (or empty) gives the certain zero
+/// system (1×1, no states), after the denominator has been checked.
+///
 /// # Errors
 /// * [`UncertainError::Dimension`] for a coefficient that is not a static 1×1 matrix.
 /// * [`UncertainError::InvalidArgument`] for an empty denominator, a certain leading
@@ -107,6 +110,11 @@ pub fn utf(num: &[Uss], den: &[Uss]) -> Result<Uss> {
             ),
             None => (den[1..].to_vec(), num.to_vec(), Some(den[0].minus(&Uss::from(1.0))?)),
         };
+    if num_coeffs.is_empty() {
+        // A zero numerator: G ≡ 0 for every value of the atoms, so no coefficient channel and
+        // no state is needed (and a constant denominator would leave nothing to append).
+        return Ok(Uss::from(0.0));
+    }
     // Coefficient channels in order: [a0 − 1]?, a_1..a_n, b_j (j over the numerator, padded).
     let pad = den.len() - num_coeffs.len(); // b_0 … b_{pad−1} are zero
     let nk = usize::from(lead_loop.is_some()) + n + num_coeffs.len();
@@ -197,6 +205,34 @@ mod tests {
         assert!(utf(&[1.0.into(), 0.0.into(), 0.0.into()], &[1.0.into(), 1.0.into()]).is_err());
         assert!(utf(&[1.0.into()], &[0.0.into(), 1.0.into()]).is_err());
         assert!(utf(&[1.0.into()], &[]).is_err());
+    }
+
+    /// Regression: a zero numerator used to reach `uappend` with no coefficient at all (for a
+    /// constant denominator) and fail; it is the zero system.
+    #[test]
+    fn zero_numerator_is_the_zero_system() {
+        let a = ureal("a", 2.0, Range::Percent(10.0)).unwrap();
+        let dens: [Vec<Uss>; 4] = [
+            vec![3.0.into()],
+            vec![1.0.into(), a.clone()],
+            vec![a.clone(), 1.0.into(), 4.0.into()],
+            vec![a.clone()],
+        ];
+        for den in &dens {
+            for num in [vec![], vec![0.0.into()], vec![0.0.into(), 0.0.into()]] {
+                let g = utf(&num, den).unwrap();
+                assert_eq!((g.noutputs(), g.ninputs(), g.nstates()), (1, 1, 0));
+                assert!(g.is_certain());
+                let s = g.to_ss().unwrap();
+                assert_eq!(s.d()[(0, 0)], 0.0);
+            }
+        }
+        // The denominator is still checked.
+        assert!(utf(&[0.0.into()], &[0.0.into(), 1.0.into()]).is_err());
+        assert!(utf(&[0.0.into()], &[]).is_err());
+        // A nonzero numerator over a constant denominator is a gain.
+        let g = utf(&[2.0.into()], &[4.0.into()]).unwrap();
+        assert_eq!(g.to_ss().unwrap().d()[(0, 0)], 0.5);
     }
 
     #[test]

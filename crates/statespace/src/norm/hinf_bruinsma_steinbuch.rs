@@ -56,7 +56,7 @@
 //! band unless the mode is itself within rounding of the axis (which the stability test reports
 //! as an infinite norm).
 
-use crate::analysis::poles::stability_margin;
+use crate::analysis::poles::poles;
 use crate::error::{Result, SsError};
 use crate::freq::HessenbergRealization;
 use crate::model::{Ss, Time};
@@ -98,8 +98,11 @@ pub struct HinfNorm {
 ///
 /// # Tolerances
 /// Imaginary eigenvalues of `H(γ)`: `|Re λ| ≤ HINF_IMAG_AXIS · ‖H‖_F` ([`tol::HINF_IMAG_AXIS`],
-/// `√ε`). Stability: [`crate::analysis::stability_margin`]
-/// ([`tol::STABILITY`]).
+/// `√ε`). Stability boundary: a pole is on the imaginary axis when
+/// `|Re λ| ≤ HINF_POLE_AXIS · max(1, |λ|)` (on the unit circle when
+/// `||λ| − 1| ≤ HINF_POLE_AXIS · max(1, |λ|)`), [`tol::HINF_POLE_AXIS`] `= 1000·ε`. The test is
+/// relative to each pole, not to `‖A‖`: a slow stable pole (an integrator approximated by
+/// `−10⁻⁶`, next to fast modes) gives a finite, large norm, as in MATLAB's `hinfnorm`.
 ///
 /// # Errors
 /// * [`SsError::InvalidArgument`] when `rel_tol` is negative or not finite.
@@ -140,22 +143,16 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
     let rel_tol = if rel_tol == 0.0 { tol::HINF_REL_TOL } else { rel_tol };
     let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
     if m == 0 || p == 0 {
-        return Ok(HinfNorm {
-            norm: 0.0,
-            peak_frequency: 0.0,
-            iterations: 0,
-            lower: 0.0,
-            upper: 0.0,
-        });
+        return Ok(flat(0.0));
     }
     let d_svd = RealSvd::new(sys.d())?;
     let sd = d_svd.sigma.first().copied().unwrap_or(0.0);
     if n == 0 {
-        return Ok(HinfNorm { norm: sd, peak_frequency: 0.0, iterations: 0, lower: sd, upper: sd });
+        return Ok(flat(sd));
     }
-    let margin = stability_margin(sys)?;
-    if !margin.stable {
-        return Ok(infinite(unstable_peak(sys.time(), margin.critical_pole, margin.tol)));
+    let poles = poles(sys)?;
+    if let Some(peak_frequency) = boundary_pole(sys.time(), &poles) {
+        return Ok(infinite(peak_frequency));
     }
     let hr = HessenbergRealization::new(sys)?;
     match sys.time() {
@@ -164,28 +161,33 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
                 if w.is_infinite() {
                     return Ok(sd);
                 }
-                sigma_at(&hr, c64::new(0.0, w))
+                sigma_at(&hr, sys, c64::new(0.0, w))
             };
             let problem = Hamiltonian::new(sys.a(), sys.b(), sys.c(), &d_svd);
-            iterate(&problem, &margin.poles, eval, rel_tol, |w| w)
+            iterate(&problem, &poles, eval, rel_tol, |w| w)
         }
         Time::Discrete { ts } => {
             let sc = cayley(sys.a(), sys.b(), sys.c(), sys.d())?;
             let dc_svd = RealSvd::new(sc.d())?;
-            let poles_c: Vec<c64> = margin
-                .poles
+            let poles_c: Vec<c64> = poles
                 .iter()
                 .map(|&z| (z - c64::new(1.0, 0.0)) / (z + c64::new(1.0, 0.0)))
                 .collect();
             // σ̄ on the original model at z = e^{jθ}, θ = 2·atan(ω_c) (θ = π at ω_c = ∞).
             let eval = |w: f64| -> Result<f64> {
                 let theta = 2.0 * w.atan();
-                sigma_at(&hr, c64::new(theta.cos(), theta.sin()))
+                sigma_at(&hr, sys, c64::new(theta.cos(), theta.sin()))
             };
             let problem = Hamiltonian::new(sc.a(), sc.b(), sc.c(), &dc_svd);
             iterate(&problem, &poles_c, eval, rel_tol, |w| 2.0 * w.atan() / ts)
         }
     }
+}
+
+/// The result for a flat response `σ̄(G(jω)) = value` (no states, no inputs or outputs, or
+/// `G ≡ 0`): known exactly, without iterations.
+fn flat(value: f64) -> HinfNorm {
+    HinfNorm { norm: value, peak_frequency: 0.0, iterations: 0, lower: value, upper: value }
 }
 
 /// The result for a model that is not stable.
@@ -199,22 +201,46 @@ fn infinite(peak_frequency: f64) -> HinfNorm {
     }
 }
 
-/// Frequency of the critical pole when it lies on the stability boundary (within `tol`), NaN
-/// when it is strictly outside.
-fn unstable_peak(time: Time, critical: Option<c64>, tol: f64) -> f64 {
-    let Some(l) = critical else { return f64::NAN };
-    match time {
-        Time::Continuous if l.re.abs() <= tol => l.im.abs(),
-        Time::Discrete { ts } if (l.norm() - 1.0).abs() <= tol => l.im.atan2(l.re).abs() / ts,
-        _ => f64::NAN,
+/// `None` when every pole is strictly inside the stability region; otherwise the peak frequency
+/// of the infinite norm: `NaN` when some pole is strictly outside, else the frequency of the
+/// boundary pole (`|Im λ|`, or `|arg λ|/T`) closest to the boundary.
+///
+/// Signed distance to the boundary, relative to `max(1, |λ|)`: `Re λ` (continuous) or
+/// `|λ| − 1` (discrete); within [`tol::HINF_POLE_AXIS`] of zero is on the boundary. Relative
+/// because the QR algorithm computes a well-conditioned eigenvalue with a relative error of a
+/// few `ε` whatever `‖A‖` is (a pole at `−10⁻⁶` next to a pole at `−10⁹` is computed to many
+/// digits), and the floor 1 treats poles within `HINF_POLE_AXIS` of the origin (`z = 1`) as
+/// exact integrators.
+fn boundary_pole(time: Time, poles: &[c64]) -> Option<f64> {
+    let mut closest: Option<(f64, f64)> = None; // (relative |distance|, frequency)
+    for l in poles {
+        let (dist, freq) = match time {
+            Time::Continuous => (l.re, l.im.abs()),
+            Time::Discrete { ts } => (l.norm() - 1.0, l.im.atan2(l.re).abs() / ts),
+        };
+        let rel = dist / l.norm().max(1.0);
+        // NaN poles (a failed eigenvalue) count as outside.
+        if rel.is_nan() || rel > tol::HINF_POLE_AXIS {
+            return Some(f64::NAN);
+        }
+        if rel.abs() <= tol::HINF_POLE_AXIS && closest.is_none_or(|(r, _)| rel.abs() < r) {
+            closest = Some((rel.abs(), freq));
+        }
     }
+    closest.map(|(_, freq)| freq)
 }
 
-/// `σ̄(G(s))`; `+∞` when `s` is a pole to working precision.
-fn sigma_at(hr: &HessenbergRealization, s: c64) -> Result<f64> {
+/// `σ̄(G(s))` for a model with no pole on the boundary. The Hessenberg LU declares `s` a pole
+/// when a pivot is below `SINGULAR·n·‖A‖`, which a slow stable pole next to fast ones can be;
+/// the point is then evaluated by a dense complex LU with partial pivoting instead (`O(n³)`,
+/// rare), and only a non-finite value there counts as `+∞`.
+fn sigma_at(hr: &HessenbergRealization, sys: &Ss, s: c64) -> Result<f64> {
     match hr.evaluate(s) {
         Ok(g) => sigma_max_complex(&g),
-        Err(SsError::PoleAt { .. }) => Ok(f64::INFINITY),
+        Err(SsError::PoleAt { .. }) => {
+            let v = sigma_max_complex(&super::dense_response(sys, s))?;
+            Ok(if v.is_finite() { v } else { f64::INFINITY })
+        }
         Err(e) => Err(e),
     }
 }
@@ -461,6 +487,8 @@ fn iterate(
         let grid: Vec<f64> =
             (0..k).map(|i| 10f64.powf(a + (b - a) * i as f64 / (k - 1) as f64)).collect();
         candidates.push((0.0, 0.0, grid[0]));
+        // The slowest pole's frequency (peaks of near-integrators sit between 0 and it).
+        candidates.push((lo, 0.0, 2.0 * lo));
         for i in 0..k {
             let left = if i == 0 { 0.0 } else { grid[i - 1] };
             let right = grid.get(i + 1).copied().unwrap_or(2.0 * grid[i]);
@@ -491,13 +519,7 @@ fn iterate(
             }
         }
         if lower == 0.0 {
-            return Ok(HinfNorm {
-                norm: 0.0,
-                peak_frequency: 0.0,
-                iterations: 0,
-                lower: 0.0,
-                upper: 0.0,
-            });
+            return Ok(flat(0.0));
         }
     }
     let mut iterations = 0;
