@@ -9,15 +9,21 @@
 //! other fits).
 //!
 //! # Method
-//! 1. `fit/log_chebyshev.rs`: |D(jω)|² = N(ω²)/M(ω²) with N, M of degree r in x = ω², fitted in
-//!    the log-Chebyshev sense by a Dinkelbach sequence of LPs solved with clarabel, with positivity of N
-//!    and M off the grid enforced by range constraints and cutting planes.
-//! 2. `fit/spectral.rs`: spectral factorisation of N and M (left-half-plane roots) gives D and,
+//! 1. `fit/least_squares.rs`: a starting point of each order by a linearised least-squares
+//!    fit (Sanathanan–Koerner iteration with Lawson's reweighting towards the minimax
+//!    solution), one small SVD per step.
+//! 2. `fit/log_chebyshev.rs`: |D(jω)|² = N(ω²)/M(ω²) with N, M of degree r in x = ω², fitted in
+//!    the log-Chebyshev sense by a Dinkelbach sequence of LPs solved with clarabel, from the
+//!    better of the least-squares start and the previous order's solution, with positivity
+//!    of N and M off the grid enforced by range constraints and cutting planes.
+//! 3. `fit/spectral.rs`: spectral factorisation of N and M (left-half-plane roots) gives D and,
 //!    because D is minimum phase, a stable D⁻¹; both are realized as cascades of
 //!    first/second-order sections.
-//! 3. Order selection: orders 0, 1, … are fitted in turn (each starts from the previous
-//!    order's solution) and the smallest whose error is at most
-//!    [`FitOptions::accept_log_error`] is chosen; or one given order.
+//! 4. Order selection: orders 0, 1, … are fitted in turn and the smallest whose error is at
+//!    most [`FitOptions::accept_log_error`] is chosen; or one given order (the lower ones
+//!    are then fitted briefly, as warm starts). Below the last order the LPs stop as soon as
+//!    the order is shown unable to reach the acceptance level, and an acceptable
+//!    least-squares start is taken without any LP.
 //!
 //! The error reported is measured on the realization itself, `max_k |ln|D(jω_k)| − ln d_k|`.
 //! [`fit_magnitude_weighted`] measures it instead in excess of `ln(μ_max/μ_k)` from a μ
@@ -31,6 +37,7 @@
 //! than the frequency-wise optimal one. Complex structures of full blocks (the usual
 //! robust-performance setting) are fitted exactly as described.
 
+mod least_squares;
 mod log_chebyshev;
 mod spectral;
 
@@ -52,7 +59,8 @@ pub enum FitOrder {
         max: usize,
     },
     /// Exactly this order (at most [`tol::FIT_MAX_ORDER`]); a lower order is returned only
-    /// if the higher one cannot be fitted better.
+    /// if the higher one cannot be fitted better. The lower orders are fitted briefly first,
+    /// as warm starts.
     Fixed(usize),
 }
 
@@ -73,7 +81,7 @@ pub struct FitOptions {
 }
 
 /// A fitted scalar scaling D(s).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ScalarFit {
     /// D(s): stable, minimum phase, biproper, `order` states.
     pub system: Ss,
@@ -116,7 +124,7 @@ impl ScalarFit {
 }
 
 /// The fits of one block of a structure.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BlockFit {
     /// Position of the block in the structure.
     pub block: usize,
@@ -125,7 +133,7 @@ pub struct BlockFit {
 }
 
 /// Fitted D scalings of a block structure, as systems to absorb into a plant.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DFit {
     /// `D_l(s)` ((Σ cᵢ)×(Σ cᵢ), diagonal): scales the rows of M, i.e. the outputs of the
     /// plant that feed Δ (`dᵢ(s)·I_{cᵢ}` per full block).
@@ -353,11 +361,50 @@ fn fit_impl(
     let mut start: (Vec<f64>, Vec<f64>) = (vec![(c0 / g).powi(2)], vec![1.0]);
     let mut solves = 0;
     for r in 1..=orders {
-        if fixed && r < orders {
-            best.errors_by_order.push(best.max_log_error);
-            continue;
+        // Start from the better (on all points, with N, M > 0 on [0, ∞)) of the previous
+        // order's solution and the least-squares fit of this order.
+        let lifted = (log_chebyshev::lift(&start.0, r), log_chebyshev::lift(&start.1, r));
+        let mut from = lifted.clone();
+        let mut from_level = problem.certified_level(&lifted.0, &lifted.1);
+        if let Some(ls) = least_squares::sk_lawson_start(&x, &y, &slack, r, &lifted.1)
+            && let Some(l) = problem.certified_level(&ls.0, &ls.1)
+            && from_level.is_none_or(|f| l < f)
+        {
+            from = ls;
+            from_level = Some(l);
         }
-        let fit = problem.fit(r, (&start.0, &start.1))?;
+        // Below the last order of an automatic selection, the order only has to be shown
+        // unable to reach the acceptance level (levels are in nepers of |D|²).
+        // For a fixed order, the lower orders are only warm starts: their Dinkelbach steps
+        // stop at the first level shown infeasible.
+        let give_up = if r == orders {
+            f64::INFINITY
+        } else if fixed {
+            0.0
+        } else {
+            2.0 * accept
+        };
+        let fit = match from_level {
+            // Already acceptable: no LP needed to select this order.
+            Some(l) if !fixed && l <= 2.0 * accept => Some(log_chebyshev::RatioFit {
+                num: from.0.clone(),
+                den: from.1.clone(),
+                level: l,
+                lower: 0.0,
+                solves: 0,
+            }),
+            _ => problem.fit(r, (&from.0, &from.1), give_up)?,
+        }
+        .or_else(|| {
+            // The LPs gained nothing: the start itself, if it beats the previous order.
+            from_level.filter(|_| from != lifted).map(|l| log_chebyshev::RatioFit {
+                num: from.0.clone(),
+                den: from.1.clone(),
+                level: l,
+                lower: 0.0,
+                solves: 0,
+            })
+        });
         let mut err_r = best.max_weighted_error;
         if let Some(f) = fit {
             solves += f.solves;
@@ -394,6 +441,19 @@ fn fit_impl(
     Ok(best)
 }
 
+/// A fit reused for other data (within [`tol::FIT_REUSE_LOG`] of the data it was fitted
+/// to), its errors measured on the new data; no LP was solved for it.
+fn remeasured(f: &ScalarFit, omega: &[f64], d: &[f64], mu: Option<&[f64]>) -> ScalarFit {
+    let allow = mu.map(allowances).unwrap_or_else(|| vec![0.0; d.len()]);
+    let (mut err, mut werr) = (0.0_f64, 0.0_f64);
+    for ((w, dk), a) in omega.iter().zip(d).zip(&allow) {
+        let e = (f.magnitude(*w).ln() - dk.ln()).abs();
+        err = err.max(e);
+        werr = werr.max(e - a);
+    }
+    ScalarFit { max_log_error: err, max_weighted_error: werr, lp_solves: 0, ..f.clone() }
+}
+
 /// Fits every block of D scalings computed on a frequency grid (e.g. `mussv_system`'s
 /// `d` per frequency) and assembles `D_l(s)`, `D_r(s)` and their inverses.
 ///
@@ -410,7 +470,8 @@ fn fit_impl(
 ///
 /// # Method
 /// Full block i: the fit of `dᵢ(ω_k)` (its 1×1 block), repeated `cᵢ` times in `D_l` and
-/// `rᵢ` times in `D_r`. Repeated scalar block: one fit per diagonal entry of its Hermitian
+/// `rᵢ` times in `D_r`. Entries whose data agree with an earlier entry's to
+/// [`tol::FIT_REUSE_LOG`] reuse its fit (errors remeasured on their own data). Repeated scalar block: one fit per diagonal entry of its Hermitian
 /// block (off-diagonal terms dropped; see the module documentation).
 pub fn fit_scalings(
     omega: &[f64],
@@ -430,6 +491,7 @@ pub fn fit_scalings(
         });
     }
     let mut per_block = Vec::with_capacity(s.blocks().len());
+    let mut fitted: Vec<(Vec<f64>, ScalarFit)> = Vec::new();
     let mut left: Vec<Ss> = Vec::new();
     let mut left_inv: Vec<Ss> = Vec::new();
     let mut right: Vec<Ss> = Vec::new();
@@ -443,10 +505,19 @@ pub fn fit_scalings(
         let mut entries = Vec::with_capacity(n_entries);
         for j in 0..n_entries {
             let mags: Vec<f64> = d.iter().map(|x| x.blocks()[i][(j, j)].norm()).collect();
-            entries.push(match mu {
-                Some(mu) => fit_magnitude_weighted(omega, &mags, mu, opts)?,
-                None => fit_magnitude(omega, &mags, opts)?,
+            // Blocks with the same data (symmetric plants) share one fit.
+            let same = fitted.iter().find(|(m, _)| {
+                m.iter().zip(&mags).all(|(a, b)| (a.ln() - b.ln()).abs() <= tol::FIT_REUSE_LOG)
             });
+            let fit = match (same, mu) {
+                (Some((_, f)), _) => remeasured(f, omega, &mags, mu),
+                (None, Some(mu)) => fit_magnitude_weighted(omega, &mags, mu, opts)?,
+                (None, None) => fit_magnitude(omega, &mags, opts)?,
+            };
+            if same.is_none() {
+                fitted.push((mags, fit.clone()));
+            }
+            entries.push(fit);
         }
         match b {
             Block::Full { rows, cols } => {

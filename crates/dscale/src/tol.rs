@@ -168,3 +168,36 @@ pub const FIT_AXIS_ROOT: f64 = 1e-6;
 /// the ends of the grid (the true D keeps rising or falling); a factor 10 on |D| leaves room
 /// for that while still keeping N and M positive and D from blowing up off the grid.
 pub const FIT_RANGE_SLACK: f64 = 100.0;
+
+/// Sanathanan–Koerner/Lawson iterations of a fit's least-squares start
+/// (`fit/least_squares.rs`): each is one SVD of a (samples × 2r+2) matrix, microseconds
+/// against the milliseconds of an LP; the linearised fit settles in 3–5 iterations and
+/// Lawson's reweighting gains little after about ten.
+pub const FIT_LS_ITERATIONS: usize = 12;
+
+/// Floor of Lawson's weight update, relative to the largest error: `λ_k ← λ_k (e_k +
+/// FIT_LS_LAWSON_FLOOR·max e)`. Points already inside their band keep a weight, so the
+/// least-squares problem never loses rank; 5 % keeps the update close to Lawson's pure one.
+pub const FIT_LS_LAWSON_FLOOR: f64 = 5e-2;
+
+/// Coefficients of a fit's LP are scaled by the magnitude of the warm start's coefficients
+/// (`c_i = σ_i ĉ_i`), floored at `FIT_COEFF_FLOOR` times the largest one: the monomial
+/// coefficients of a polynomial whose roots spread over decades span many orders of
+/// magnitude, and without the scaling clarabel returned "solved" LPs whose optimum was far
+/// above a known feasible point (dkit issue #8, seed 860369309732275159). 10⁻⁸ lets a
+/// coefficient that is zero in the start grow to a relevant size.
+pub const FIT_COEFF_FLOOR: f64 = 1e-8;
+
+/// [`crate::fit_scalings`] reuses the fit of an earlier block for data that agree with that
+/// block's data to `max_k |ln d_k − ln d'_k| ≤ FIT_REUSE_LOG` (symmetric plants give equal
+/// scalings, computed equal only to the accuracy of the μ bound): 10⁻⁴ neper changes the
+/// fit error by at most that, far below any acceptance level, and halves the fitting time
+/// of a two-channel symmetric design.
+pub const FIT_REUSE_LOG: f64 = 1e-4;
+
+/// Safety factor of the rounding allowance that [`crate::certify`] adds to λ_max of the D, G
+/// certificate matrix H: `CERTIFY_ROUNDING·n·ε·(‖N‖²_F + 2‖G̃‖_F‖N‖_F)` bounds the absolute
+/// error of forming H (one product per entry, n terms) and of its Hermitian eigenvalues
+/// (backward stable, error ≤ p(n)·ε·‖H‖). 10 covers the constants of both; the allowance is
+/// ~1e-14 relative for well-scaled (D, G) and only matters when they are huge.
+pub const CERTIFY_ROUNDING: f64 = 10.0;

@@ -186,3 +186,31 @@ fn weighted_fit_measures_error_beyond_the_mu_allowance() {
     }
     assert!(dscale::fit_magnitude_weighted(&w, &d, &mu[..3], &o).is_err());
 }
+
+/// Regression (dkit issue #8): `automatic_order_is_the_smallest_acceptable` failed with
+/// `seed = 860369309732275159`, an exact order-3 D whose magnitude spans 3.4 decades
+/// (poles near 0.14 rad/s, zeros near 2 rad/s). The order-3 fit stalled at 0.57 neper:
+/// the sums-of-squares positivity constraints of the LP steps were so badly scaled that
+/// clarabel reported "solved" steps worse than the known start, and the bisection took them
+/// as proofs of infeasibility. The fit must reach the data at order 3.
+#[test]
+fn automatic_order_regression_seed_860369309732275159() {
+    let mut g = rng(860369309732275159);
+    let r = g.random_range(0..=3);
+    let z = random_roots(&mut g, r);
+    let p = random_roots(&mut g, r);
+    assert_eq!(r, 3);
+    let w = logspace(-2.0, 2.0, 41);
+    let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, 1.0, w)).collect();
+    let f = fit_magnitude(&w, &d, &FitOptions::default()).unwrap();
+    check_fit_is_stable_min_phase(&f);
+    assert!(f.accepted, "{:?}", f.errors_by_order);
+    assert!(f.order <= 3 && f.max_log_error <= 0.05, "{} {:?}", f.order, f.errors_by_order);
+    for (i, e) in f.errors_by_order.iter().enumerate().take(f.order) {
+        assert!(*e > 0.05, "order {i} had error {e} but {} was chosen", f.order);
+    }
+    let exact =
+        fit_magnitude(&w, &d, &FitOptions { order: FitOrder::Fixed(3), ..FitOptions::default() })
+            .unwrap();
+    assert!(exact.max_log_error < 1e-3, "{:?}", exact.errors_by_order);
+}

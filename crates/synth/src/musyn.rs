@@ -13,29 +13,46 @@
 //! ed. 2005, §8.12):
 //! 1. **K-step**: [`hinfsyn`] on `diag(D_l, I) P diag(D_r⁻¹, I)` (D = I at the start), where
 //!    `D_l(s)`, `D_r(s)⁻¹` are the fitted, stable and minimum-phase scalings on the Δ and
-//!    performance channels and the identity on measurements and controls.
+//!    performance channels and the identity on measurements and controls. The controller
+//!    is checked: its unscaled closed loop must have every pole in the open left half plane
+//!    and a μ peak within the certified γ ([`tol::MUSYN_GAMMA_CHECK`]; μ ≤ σ̄(D F_l D⁻¹) < γ
+//!    in exact arithmetic). A controller that fails (near-optimal central controllers of
+//!    D-scaled plants are ill conditioned) is replaced by the better of it and a suboptimal
+//!    one at `γ·(1 +` [`tol::MUSYN_SUBOPTIMAL_GAMMA`]`)`; a failed synthesis is retried
+//!    with the looser bisection [`tol::MUSYN_RETRY_GAMMA_REL_TOL`].
 //! 2. **μ-step**: the closed loop `F_l(P, K)` with the *unscaled* plant, μ upper bound on
 //!    the frequency grid ([`mu::mussv_system`], the sweep warm-starts each frequency from the
 //!    previous one), with the optimal D(ω) per frequency.
 //! 3. **D-step**: each block's d(ω) fitted by a stable, minimum-phase transfer function
-//!    ([`dscale::fit_scalings`]: log-Chebyshev LP fit and spectral factorisation), the
-//!    last (performance) block normalised to 1; the fits are absorbed into the plant for
-//!    the next K-step.
+//!    ([`dscale::fit_scalings`]: log-Chebyshev LP fit and spectral factorisation). Only the
+//!    ratios dᵢ/dⱼ matter (D M D⁻¹ is unchanged when every scaling is multiplied by one
+//!    function of ω), so the data are normalised by each block in turn and the fit whose
+//!    ratios are closest to the data's is kept (on the distillation example the
+//!    uncertainty blocks' fits, made separately against the performance block, disagreed
+//!    with each other by up to twice the fit error; normalising by one of them fits their
+//!    ratio almost exactly). The fits are absorbed into the plant for the next K-step.
 //!
 //! The controller with the lowest peak μ is kept (D-K is not monotone). The iteration stops
-//! at `max_iter`, when the peak μ is below `target_mu`, or when the best peak has improved
-//! by less than `tol` (relative) over the last [`tol::MUSYN_STALL_WINDOW`] iterations.
-//! An optional final Hankel-norm reduction of the controller (Glover 1984, via `reduce`) is
-//! kept only if it loses at most `reduce_margin` (relative) of robust performance.
+//! at `max_iter`, when the peak μ is below `target_mu`, when the best peak has improved
+//! by less than `tol` (relative) over the last [`tol::MUSYN_STALL_WINDOW`] iterations, or
+//! when a K-step fails after the first iteration ([`MusynStop::KStepFailed`], the reason in
+//! [`MusynSolution::k_step_failure`]). An optional final Hankel-norm reduction of the
+//! controller (Glover 1984, via `reduce`, on a diagonally balanced realization) is kept only
+//! if it loses at most `reduce_margin` (relative) of robust performance; a reduction that
+//! fails is reported, not an error.
+//!
+//! Each iteration's record carries its timing per step (K-step, μ sweep, fitting) and the
+//! fitted scalings its K-step used (orders, poles, zeros, magnitude error).
 //!
 //! Real blocks are treated as complex (complex-μ D-K iteration, conservative for real
 //! parameters); the mixed-μ (D, G)-K iteration (Young 1996) is not available.
 
 use std::time::Instant;
 
-use dscale::{BlockStructure, DFit, FitOptions, FitOrder, fit_scalings};
+use dscale::{BlockStructure, DFit, FitOptions, FitOrder, Scalings, fit_scalings};
 use faer::Mat;
 use mu::{Refinement, SweepOptions, mussv_system};
+use rayon::prelude::*;
 use reduce::HankelOptions;
 use reduce::controller::{ControllerMethod, reduce_controller};
 use statespace::Ss;
@@ -92,8 +109,14 @@ pub struct IterationRecord {
     pub controller_order: usize,
     /// Wall-clock seconds of the iteration (all steps).
     pub seconds: f64,
+    /// This iteration's time per step (`reduction` is 0, `total` = `seconds`); `fitting` is
+    /// the fit of this iteration's scalings, used by the next K-step.
+    pub timing: MusynTiming,
     /// The μ upper bound on the grid (`MusynSolution::omega`).
     pub mu_curve: Vec<f64>,
+    /// The fitted scalings absorbed into this K-step's plant (`None` in iteration 1): each
+    /// scalar fit with its order, poles, zeros and magnitude error on the grid.
+    pub d_fit: Option<DFit>,
 }
 
 impl std::fmt::Display for IterationRecord {
@@ -196,11 +219,14 @@ pub enum MusynStop {
     /// `max_iter` iterations were run.
     MaxIterations,
     /// A K-step failed after the first iteration (the scaled plant broke an assumption of
-    /// `hinfsyn`); the best controller so far is returned.
+    /// `hinfsyn`, or the controller does not stabilise the unscaled loop, or the loop has a
+    /// pole on a grid frequency); the best controller so far is returned and
+    /// [`MusynSolution::k_step_failure`] says why.
     KStepFailed,
 }
 
-/// Wall-clock time spent in each step, summed over the iterations (seconds).
+/// Wall-clock time spent in each step (seconds): summed over the iterations in
+/// [`MusynSolution::timing`], one iteration's in [`IterationRecord::timing`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MusynTiming {
     /// Building the scaled plants and the H∞ syntheses.
@@ -226,6 +252,8 @@ pub struct ReductionReport {
     pub stable: bool,
     /// Whether the reduced controller was kept (stable and within `reduce_margin`).
     pub accepted: bool,
+    /// Why the reduction failed, if it did (the full-order controller is then kept).
+    pub failure: Option<String>,
 }
 
 /// The result of [`musyn`].
@@ -260,6 +288,8 @@ pub struct MusynSolution {
     pub reduction: Option<ReductionReport>,
     /// Time per step.
     pub timing: MusynTiming,
+    /// The error of the K-step that ended the iteration ([`MusynStop::KStepFailed`]).
+    pub k_step_failure: Option<String>,
 }
 
 fn check(p: &MusynProblem<'_>) -> Result<()> {
@@ -282,11 +312,151 @@ fn identity(n: usize) -> Ss {
     Ss::gain(Mat::identity(n, n))
 }
 
+/// The controller in a diagonally balanced realization `(T⁻¹AT, T⁻¹B, CT)`, T the power-of-2
+/// scaling of LAPACK `dgebal` (Parlett & Reinsch 1969) on A, exact in floating point. Used
+/// before the final reduction: central H∞ controllers of D-scaled plants have entries of
+/// very different sizes (‖A‖₁ ≈ 4·10¹¹ with poles below 2·10⁴ measured on the robot
+/// joint), and the reduction's stable/antistable split, whose axis test is relative to
+/// ‖A‖₁, then takes a pole at −0.01 for one on the axis.
+fn balanced_realization(k: &Ss) -> Result<Ss> {
+    if k.nstates() == 0 {
+        return Ok(k.clone());
+    }
+    let bal = linalg::balance::balance(k.a(), linalg::balance::BalanceJob::Scale)?;
+    let t = &bal.scale;
+    let b = Mat::from_fn(k.nstates(), k.ninputs(), |i, j| k.b()[(i, j)] / t[i]);
+    let c = Mat::from_fn(k.noutputs(), k.nstates(), |i, j| k.c()[(i, j)] * t[j]);
+    Ok(k.rebuild(bal.a, b, c, k.d().to_owned())?)
+}
+
 /// `diag(D_l, I) P diag(D_r⁻¹, I)`.
 fn scaled_plant(p: &MusynProblem<'_>, d: &DFit) -> Result<Ss> {
     let input = append(&[&d.right_inverse, &identity(p.ncon)])?;
     let output = append(&[&d.system, &identity(p.nmeas)])?;
     Ok(series(&series(&input, p.plant)?, &output)?)
+}
+
+/// The D-step's fit: the scalings of each frequency normalised by one block's (D M D⁻¹ is
+/// unchanged when every block's scaling is multiplied by the same function of ω), each
+/// block tried as the reference, keeping the fit whose scalings are closest to the data in
+/// every ratio `dᵢ/dⱼ` (the only thing σ̄(D M D⁻¹) depends on):
+/// `max_ω (max_i e_i(ω) − min_i e_i(ω))`, `e_i = ln|D̂ᵢ(jω)| − ln dᵢ(ω)`, the reference's
+/// `e = 0`.
+fn fit_d_step(
+    omega: &[f64],
+    d: &[Scalings],
+    s: &BlockStructure,
+    fit_opts: &FitOptions,
+) -> Result<DFit> {
+    let nblocks = s.blocks().len();
+    let normalise = |reference: usize| -> Result<Vec<Scalings>> {
+        let mut out = Vec::with_capacity(d.len());
+        for x in d {
+            let c = x.blocks()[reference][(0, 0)].norm();
+            if !(c.is_finite() && c > 0.0) {
+                return Err(SynthError::InvalidArgument {
+                    what: "D scalings",
+                    detail: format!("block {reference} has a scaling {c} (must be finite and > 0)"),
+                });
+            }
+            let blocks = x
+                .blocks()
+                .iter()
+                .map(|b| Mat::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] / c))
+                .collect();
+            out.push(Scalings::from_blocks(s, blocks)?);
+        }
+        Ok(out)
+    };
+    // `max_ω (max_i e_i − min_i e_i)` of a fit of normalised data.
+    let ratio_error = |fit: &DFit, data: &[Scalings]| -> f64 {
+        let mut worst = 0.0_f64;
+        for (k, &w) in omega.iter().enumerate() {
+            let (mut lo, mut hi) = (0.0_f64, 0.0_f64);
+            for (b, f) in fit.per_block.iter().enumerate() {
+                for (j, e) in f.entries.iter().enumerate() {
+                    let err = e.magnitude(w).ln() - data[k].blocks()[b][(j, j)].norm().ln();
+                    lo = lo.min(err);
+                    hi = hi.max(err);
+                }
+            }
+            worst = worst.max(hi - lo);
+        }
+        worst
+    };
+    // The references are independent: fitted in parallel, compared in order (the result
+    // does not depend on the number of threads).
+    let fits: Vec<(f64, DFit)> = (0..nblocks)
+        .into_par_iter()
+        .map(|reference| {
+            let data = normalise(reference)?;
+            let fit = fit_scalings(omega, &data, None, fit_opts)?;
+            Ok((ratio_error(&fit, &data), fit))
+        })
+        .collect::<Result<_>>()?;
+    let mut best: Option<(f64, DFit)> = None;
+    for (err, fit) in fits {
+        if best.as_ref().is_none_or(|(e, _)| err < *e) {
+            best = Some((err, fit));
+        }
+    }
+    best.map(|b| b.1)
+        .ok_or(SynthError::InvalidArgument { what: "structure", detail: "no blocks".into() })
+}
+
+/// One K-step and the μ analysis of its controller.
+struct KStep {
+    gamma: f64,
+    controller: Ss,
+    /// The μ sweep of the unscaled closed loop, or why it could not be analysed.
+    sweep: Result<mu::MuSweep>,
+    /// Seconds of the synthesis (the sweep's are measured by the caller).
+    k_seconds: f64,
+}
+
+impl KStep {
+    /// The sweep succeeded and its peak is within the certified γ.
+    fn consistent(&self) -> bool {
+        self.sweep
+            .as_ref()
+            .is_ok_and(|sw| sw.peak_upper <= self.gamma * (1.0 + tol::MUSYN_GAMMA_CHECK))
+    }
+
+    fn better_than(&self, other: &KStep) -> bool {
+        match (&self.sweep, &other.sweep) {
+            (Ok(a), Ok(b)) => a.peak_upper < b.peak_upper,
+            (Ok(_), Err(_)) => true,
+            _ => false,
+        }
+    }
+}
+
+/// `hinfsyn` on the scaled plant (an error only if it fails), the controller balanced,
+/// the unscaled closed loop checked for stability and swept.
+fn k_step(
+    p: &MusynProblem<'_>,
+    problem: &HinfProblem<'_>,
+    hinf_opts: &HinfOptions,
+    omega: &[f64],
+    sweep_opts: &SweepOptions,
+) -> Result<KStep> {
+    let t0 = Instant::now();
+    let hinf = hinfsyn(problem, hinf_opts)?;
+    let controller = hinf.controller;
+    let t1 = Instant::now();
+    let sweep = (|| {
+        let cl = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
+        // Strictly in the left half plane (no margin: the distillation's performance
+        // weight keeps a closed-loop pole at −10⁻⁶, stable but "marginal" to `is_stable`).
+        if statespace::analysis::poles(&cl)?.iter().any(|l| !(l.re < 0.0)) {
+            return Err(SynthError::InvalidArgument {
+                what: "K-step controller",
+                detail: format!("does not stabilize the unscaled closed loop (γ = {})", hinf.gamma),
+            });
+        }
+        Ok(mussv_system(&cl, p.structure, Some(omega), sweep_opts)?)
+    })();
+    Ok(KStep { gamma: hinf.gamma, controller, sweep, k_seconds: (t1 - t0).as_secs_f64() })
 }
 
 /// μ-synthesis by D-K iteration (MATLAB `musyn`, `dksyn`).
@@ -373,28 +543,61 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
     // Best: (controller, peak, frequency, iteration, D fitted from its sweep).
     let mut best: Option<(Ss, f64, f64, usize, Option<DFit>)> = None;
     let mut stop = MusynStop::MaxIterations;
+    let mut k_step_failure = None;
     for iteration in 1..=max_iter {
         let t0 = Instant::now();
         let plant_d = match &d {
             Some(d) => scaled_plant(p, d)?,
             None => p.plant.clone(),
         };
-        let hinf = match hinfsyn(
-            &HinfProblem { plant: &plant_d, nmeas: p.nmeas, ncon: p.ncon },
-            &opts.hinf,
-        ) {
-            Ok(h) => h,
+        let problem = HinfProblem { plant: &plant_d, nmeas: p.nmeas, ncon: p.ncon };
+        // Near the optimal γ of a D-scaled plant the central controller can be too ill
+        // conditioned to stabilise numerically; a looser bisection backs off further.
+        let first = k_step(p, &problem, &opts.hinf, &omega, &sweep_opts).or_else(|e| {
+            let loose = opts.hinf.rel_tol.max(tol::MUSYN_RETRY_GAMMA_REL_TOL);
+            if d.is_some() && opts.hinf.gamma_range.is_none() {
+                let o = HinfOptions { rel_tol: loose, ..opts.hinf.clone() };
+                k_step(p, &problem, &o, &omega, &sweep_opts)
+            } else {
+                Err(e)
+            }
+        });
+        // A controller whose closed loop cannot be analysed, or whose μ exceeds the γ its
+        // K-step certified (μ ≤ σ̄(D F_l D⁻¹) < γ in exact arithmetic), was computed
+        // inaccurately: a suboptimal controller at a slightly larger γ is better conditioned.
+        let attempt = match first {
+            Ok(a) if !a.consistent() && opts.hinf.gamma_range.is_none() => {
+                let g = a.gamma * (1.0 + tol::MUSYN_SUBOPTIMAL_GAMMA);
+                let o = HinfOptions { gamma_range: Some((g, g)), ..opts.hinf.clone() };
+                let k0 = a.k_seconds;
+                match k_step(p, &problem, &o, &omega, &sweep_opts) {
+                    Ok(mut b) if b.better_than(&a) => {
+                        b.k_seconds += k0;
+                        Ok(b)
+                    }
+                    Ok(b) => Ok(KStep { k_seconds: k0 + b.k_seconds, ..a }),
+                    Err(_) => Ok(a),
+                }
+            }
+            other => other,
+        };
+        let step_result = attempt.and_then(|a| match a.sweep {
+            Ok(sw) => Ok((a.gamma, a.controller, sw, a.k_seconds)),
+            Err(e) => Err(e),
+        });
+        let (gamma, controller, sweep, k_seconds) = match step_result {
+            Ok(x) => x,
             Err(e) if best.is_none() => return Err(e),
-            Err(_) => {
+            Err(e) => {
+                k_step_failure = Some(e.to_string());
                 stop = MusynStop::KStepFailed;
                 timing.k_step += t0.elapsed().as_secs_f64();
                 break;
             }
         };
-        let t1 = Instant::now();
-        timing.k_step += (t1 - t0).as_secs_f64();
-        let cl = lft_lower(p.plant, &hinf.controller, p.nmeas, p.ncon)?;
-        let sweep = mussv_system(&cl, p.structure, Some(&omega), &sweep_opts)?;
+        timing.k_step += k_seconds;
+        // The μ sweeps of every attempt count as μ-step time (t1 → t2).
+        let t1 = t0 + std::time::Duration::from_secs_f64(k_seconds);
         let t2 = Instant::now();
         timing.mu_sweep += (t2 - t1).as_secs_f64();
         let mu_peak = sweep.peak_upper;
@@ -422,35 +625,39 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
         let last = iteration == max_iter || target || stalled;
         // D-step: fit the scalings of this sweep (also for the best controller's report).
         let new_d = if !last || improved {
-            Some(fit_scalings(&sweep.omega, &sweep.d, None, &fit_opts)?)
+            Some(fit_d_step(&sweep.omega, &sweep.d, p.structure, &fit_opts)?)
         } else {
             None
         };
         let t3 = Instant::now();
         timing.fitting += (t3 - t2).as_secs_f64();
+        let step = MusynTiming {
+            k_step: (t1 - t0).as_secs_f64(),
+            mu_sweep: (t2 - t1).as_secs_f64(),
+            fitting: (t3 - t2).as_secs_f64(),
+            reduction: 0.0,
+            total: (t3 - t0).as_secs_f64(),
+        };
         let record = IterationRecord {
             iteration,
-            gamma: hinf.gamma,
+            gamma,
             mu_peak,
             mu_peak_frequency: sweep.peak_frequency,
             fit_orders,
             fit_max_log_error: fit_err,
-            controller_order: hinf.controller.nstates(),
+            controller_order: controller.nstates(),
             seconds: (t3 - t0).as_secs_f64(),
+            timing: step,
             mu_curve: sweep.upper.clone(),
+            d_fit: d.clone(),
         };
         if let Some(cb) = opts.progress {
             cb(&record);
         }
         history.push(record);
         if improved {
-            best = Some((
-                hinf.controller.clone(),
-                mu_peak,
-                sweep.peak_frequency,
-                iteration,
-                new_d.clone(),
-            ));
+            best =
+                Some((controller.clone(), mu_peak, sweep.peak_frequency, iteration, new_d.clone()));
         }
         if target {
             stop = MusynStop::TargetReached;
@@ -475,31 +682,48 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
     let mut reduction = None;
     if let Some(order) = opts.reduce_to.filter(|&r| r < controller.nstates()) {
         let t = Instant::now();
-        let red = reduce_controller(
-            p.plant,
-            &controller,
-            p.nmeas,
-            p.ncon,
-            &ControllerMethod::HankelNorm(HankelOptions::order(order)),
-        )?;
-        let (mu_r, freq_r) = if red.closed_loop_stable {
-            let cl = lft_lower(p.plant, &red.reduced.system, p.nmeas, p.ncon)?;
-            let sw = mussv_system(&cl, p.structure, Some(&omega), &sweep_opts)?;
-            (sw.peak_upper, sw.peak_frequency)
-        } else {
-            (f64::INFINITY, f64::NAN)
-        };
-        let accepted = red.closed_loop_stable && mu_r <= mu_peak * (1.0 + margin);
-        reduction = Some(ReductionReport {
-            order: red.reduced.system.nstates(),
-            mu_peak: mu_r,
-            stable: red.closed_loop_stable,
-            accepted,
+        let reduced = balanced_realization(&controller).and_then(|k| {
+            Ok(reduce_controller(
+                p.plant,
+                &k,
+                p.nmeas,
+                p.ncon,
+                &ControllerMethod::HankelNorm(HankelOptions::order(order)),
+            )?)
         });
-        if accepted {
-            controller = red.reduced.system;
-            mu_peak = mu_r;
-            mu_freq = freq_r;
+        match reduced {
+            Ok(red) => {
+                let (mu_r, freq_r) = if red.closed_loop_stable {
+                    let cl = lft_lower(p.plant, &red.reduced.system, p.nmeas, p.ncon)?;
+                    let sw = mussv_system(&cl, p.structure, Some(&omega), &sweep_opts)?;
+                    (sw.peak_upper, sw.peak_frequency)
+                } else {
+                    (f64::INFINITY, f64::NAN)
+                };
+                let accepted = red.closed_loop_stable && mu_r <= mu_peak * (1.0 + margin);
+                reduction = Some(ReductionReport {
+                    order: red.reduced.system.nstates(),
+                    mu_peak: mu_r,
+                    stable: red.closed_loop_stable,
+                    accepted,
+                    failure: None,
+                });
+                if accepted {
+                    controller = red.reduced.system;
+                    mu_peak = mu_r;
+                    mu_freq = freq_r;
+                }
+            }
+            // The full-order controller is kept; the report says why.
+            Err(e) => {
+                reduction = Some(ReductionReport {
+                    order,
+                    mu_peak: f64::INFINITY,
+                    stable: false,
+                    accepted: false,
+                    failure: Some(e.to_string()),
+                });
+            }
         }
         timing.reduction = t.elapsed().as_secs_f64();
     }
@@ -519,6 +743,7 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
         robust_performance_margin: 1.0 / mu_peak,
         reduction,
         timing,
+        k_step_failure,
     })
 }
 

@@ -149,3 +149,42 @@ pub const MUSYN_FIT_ACCEPT: f64 = 5e-3;
 /// options): ten times tighter than `hinfsyn`'s default [`GAMMA_REL_TOL`], since a
 /// suboptimal K-step costs directly in peak μ at the 0.1 % level D-K works at late on.
 pub const MUSYN_GAMMA_REL_TOL: f64 = 1e-4;
+
+/// Relative γ tolerance of `musyn`'s second attempt at a K-step whose first attempt failed
+/// (MATLAB `hinfsyn`'s default 10⁻²): near the optimal γ of a D-scaled plant the central
+/// controller can be too ill conditioned to stabilise the loop numerically, and `hinfsyn`'s
+/// back-off steps are multiples of the bisection tolerance, so a looser bisection backs off
+/// further. Measured on the distillation example (iteration 7 of dkit issue #8): the tight
+/// K-step fails with a closed-loop pole at −10⁻⁶·(1 − 5·10⁻⁶) (the performance weight's
+/// near-integrator), the loose one succeeds.
+pub const MUSYN_RETRY_GAMMA_REL_TOL: f64 = 1e-2;
+
+/// A γ-minimisation SDP of the LMI method that clarabel ends with a stalled status
+/// (`InsufficientProgress`, `NumericalError`) is still used as a starting γ when its point
+/// satisfies the LMIs to within `LMI_SOLVER_SLACK·(1 + γ)` (smallest cone eigenvalue of the
+/// slack): stalls happen next to the optimum, where the LMIs are nearly singular, and every
+/// γ actually returned is certified afterwards by a strictness SDP with verified slack.
+pub const LMI_SOLVER_SLACK: f64 = 1e-6;
+
+/// Smallest `γ` at which the LMI method builds a controller, relative to the data's size `s`
+/// (the sum of the Frobenius norms of the plant's blocks plus one, see [`LMI_BOUND`]): for
+/// an optimum of zero (a plant that can be controlled perfectly) the γ-minimisation returns
+/// `~10⁻⁸`, where the controller SDPs are singular to the solver's tolerance
+/// ([`LMI_SOLVER_TOL`]); `10⁻⁶·s` is two orders above that and still "zero" at the γ
+/// bisection's relative accuracy.
+pub const LMI_GAMMA_FLOOR: f64 = 1e-6;
+
+/// `musyn` checks each K-step's controller: the μ upper bound of its unscaled closed loop
+/// must not exceed the γ certified for the scaled plant by more than this fraction (in exact
+/// arithmetic μ ≤ σ̄(D F_l D⁻¹) < γ; the excess allowed covers the fit's off-grid effect
+/// being absent on the grid and the μ bound's own accuracy, 10⁻⁷). Measured on the robot
+/// joint: central controllers near the optimal γ of a D-scaled plant gave μ = 1.72 for a
+/// certified γ = 1.18.
+pub const MUSYN_GAMMA_CHECK: f64 = 1e-3;
+
+/// When a K-step's controller fails the check of [`MUSYN_GAMMA_CHECK`] (or its loop cannot
+/// be analysed), `musyn` designs a suboptimal controller at `γ·(1 + MUSYN_SUBOPTIMAL_GAMMA)`
+/// instead (`hinfsyn` with `gamma_range = (γ', γ')`), and keeps the better of the two: a
+/// central controller a little above the optimum is far better conditioned, and 1 % of γ
+/// is what MATLAB's default `hinfsyn` tolerance leaves anyway.
+pub const MUSYN_SUBOPTIMAL_GAMMA: f64 = 1e-2;

@@ -97,11 +97,11 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
             lines.borrow()
         );
     }
-    // The issue asks for ≤ 1.00 within ten iterations (MATLAB ends near 0.9975). We reach
-    // 1.0019 after ten iterations, still descending by ~0.25 % per iteration (the order-5
-    // D fits have 1–4 % errors, which limit each step); asserted is the 1.005 we reach
-    // reliably. Never below the μ-optimal floor 0.974 (that would be a wrong μ bound).
-    assert!(sol.mu_peak <= 1.005, "best peak μ {} after {:?}", sol.mu_peak, lines.borrow());
+    // ≤ 1.00 within ten iterations (MATLAB ends near 0.9975; measured: 0.9994 at iteration
+    // 4, and 0.9952 at iteration 6 without the target). Never below the μ-optimal floor
+    // 0.974 (that would be a wrong μ bound).
+    assert!(sol.mu_peak <= 1.0, "best peak μ {} after {:?}", sol.mu_peak, lines.borrow());
+    assert!(sol.history.len() <= 10);
     assert!(sol.mu_peak >= 0.974 * 0.995, "{}", sol.mu_peak);
     // The kept controller is never worse than the first iteration's.
     assert!(sol.mu_peak <= peaks[0]);
@@ -116,8 +116,24 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
             assert!(e.max_log_error.is_finite() && e.max_log_error >= 0.0);
         }
     }
-    // The performance block's scaling is the normalised constant 1.
-    assert_eq!(d.orders()[2], 0);
+    // One block (the D-step's reference) has the normalised constant scaling 1.
+    assert!(d.orders().contains(&0));
+    // Every D used by a K-step is stable and minimum phase, with its error reported.
+    for r in &sol.history[1..] {
+        let d = r.d_fit.as_ref().expect("scalings of every K-step after the first");
+        assert_eq!(d.orders(), r.fit_orders);
+        for e in d.per_block.iter().flat_map(|b| &b.entries) {
+            assert!(e.poles.iter().chain(&e.zeros).all(|z| z.re < 0.0));
+            assert!(e.max_log_error.is_finite() && e.max_log_error <= r.fit_max_log_error);
+        }
+    }
+    // Per-step timing, per iteration and in total.
     let t = sol.timing;
     assert!(t.k_step + t.mu_sweep + t.fitting <= t.total * 1.01 + 1e-3);
+    let per_iter: f64 = sol.history.iter().map(|r| r.timing.fitting).sum();
+    assert!((per_iter - t.fitting).abs() <= 1e-9 * t.total.max(1.0));
+    for r in &sol.history {
+        let s = r.timing;
+        assert!((s.k_step + s.mu_sweep + s.fitting - r.seconds).abs() <= 1e-6 + 1e-6 * r.seconds);
+    }
 }

@@ -28,14 +28,18 @@
 //! (the leading coefficients) and a grid extending [`tol::FIT_RANGE_DECADES`] beyond the
 //! data, with `[ℓ, u] = [min y/σ, σ·max y]` (σ = [`tol::FIT_RANGE_SLACK`]): |D|² stays
 //! within a factor σ of the range of the data off the grid,
-//! and D is biproper. N and M are kept nonnegative on all of [0, ∞) by the Markov–Lukács
-//! theorem: `P(x) = σ₀(x) + x σ₁(x)` with σ₀, σ₁ sums of squares, i.e. positive
-//! semidefinite Gram matrices (Nesterov 2000, "Squared functional systems and optimization
-//! problems", in High Performance Optimization), so each step is a small SDP with 3×3 PSD
-//! cones rather than a pure LP. A remaining positive real root of N or M (a double root
-//! touching zero between points, which would put a zero or pole of D on the jω axis) is
-//! added to the point set and the step solved again (cutting planes, Hettich & Kortanek
-//! 1993, SIAM Review 35(3)).
+//! and D is biproper. N and M are kept positive at every point by the LP rows, and on all
+//! of [0, ∞) by an exchange of points: a positive real root of N or M of an LP solution
+//! (where |D|² would touch 0 or ∞ between points, putting a zero or pole of D on the jω
+//! axis) is added to the point set and the step solved again (cutting planes, Hettich &
+//! Kortanek 1993, "Semi-infinite programming", SIAM Review 35(3)). An earlier version
+//! imposed positivity by sums-of-squares Gram matrices (Markov–Lukács); in the monomial
+//! basis those are badly scaled for data over several decades, and clarabel then returned
+//! "solved" steps worse than the known start, which the bisection took as proofs of
+//! infeasibility (the fit stalled far from the optimum: dkit issue #8, seed
+//! 860369309732275159). Each LP's coefficients are also scaled by the warm start's
+//! ([`tol::FIT_COEFF_FLOOR`]), and an answer above the objective value of the start (which
+//! is feasible) ends the order's iteration instead of moving the bracket.
 //!
 //! Frequencies are scaled by the geometric centre ω_c of the grid and magnitudes by their
 //! geometric mean before the LP, so that the coefficients stay O(1) for moderate orders.
@@ -79,18 +83,15 @@ pub(crate) struct RatioFit {
     /// `max_k |ln(N_k/M_k) − ln y_k|` over the samples (nepers of |D|²).
     #[allow(dead_code)] // kept for debugging and the unit tests
     pub(crate) level: f64,
+    /// Largest level shown infeasible (a lower bound on the optimal level).
+    #[allow(dead_code)] // kept for debugging and the unit tests
+    pub(crate) lower: f64,
     /// LP solves used.
     pub(crate) solves: usize,
 }
 
-/// Orders of the Gram matrices of σ₀ and σ₁ in `P(x) = σ₀(x) + x σ₁(x)` for deg P ≤ r
-/// (Markov–Lukács: every polynomial nonnegative on [0, ∞) has this form).
-fn gram_sizes(r: usize) -> [usize; 2] {
-    [r / 2 + 1, if r >= 1 { (r - 1) / 2 + 1 } else { 0 }]
-}
-
 /// `[x⁰, x¹, …, x^r] / Σᵢ xⁱ` at a point (the unit vector `e_r` at x = ∞).
-fn basis(x: f64, r: usize) -> Vec<f64> {
+pub(crate) fn basis(x: f64, r: usize) -> Vec<f64> {
     if x.is_infinite() {
         let mut v = vec![0.0; r + 1];
         v[r] = 1.0;
@@ -196,52 +197,19 @@ impl Problem {
     /// with the previous solution's values as weights (Crouzeix, Ferland & Schaible 1986):
     /// $$\min s\ \text{s.t.}\ \frac{N_j/u_j - \lambda M_j}{M^0_j} \le s,\
     ///   \frac{\ell_j M_j - \lambda N_j}{N^0_j} \le s,\ M_j \ge 0,\
-    ///   \textstyle\sum_{k} M_k/M^0_k = K.$$
-    /// `Some((num, den, s))`, or `None` if clarabel failed.
+    ///   \textstyle\sum_{k} M_k/M^0_k = K,$$
+    /// in the coefficients scaled by `scale` (`c_i = scale_i ĉ_i`, N's then M's).
+    /// `Some((num, den, s))` (unscaled coefficients), or `None` if clarabel failed.
     fn dinkelbach_lp(
         &self,
         lambda: f64,
         w: &[(f64, f64)],
         r: usize,
+        scale: &[f64],
     ) -> Result<Option<LpStep>, DscaleError> {
         let si = 2 * r + 2;
-        let grams = [gram_sizes(r), gram_sizes(r)];
-        let gram_vars: usize = grams.iter().flatten().map(|&n| n * (n + 1) / 2).sum();
-        let nv = 2 * r + 3 + gram_vars;
+        let nv = 2 * r + 3;
         let mut lp = SdpBuilder::new(nv);
-        // N, M ≥ 0 on [0, ∞): coefficients = those of σ₀(x) + x σ₁(x), σ SOS (Gram ⪰ 0).
-        let mut next = 2 * r + 3;
-        for (poly, sizes) in grams.iter().enumerate() {
-            let coeff0 = poly * (r + 1);
-            let mut eq: Vec<Vec<(usize, f64)>> = (0..=r).map(|k| vec![(coeff0 + k, 1.0)]).collect();
-            for (shift, &n) in sizes.iter().enumerate() {
-                if n == 0 {
-                    continue;
-                }
-                let mut lmi: Vec<(usize, faer::Mat<c64>)> = Vec::new();
-                for i in 0..n {
-                    for j in i..n {
-                        let k = i + j + shift;
-                        eq[k].push((next, if i == j { -1.0 } else { -2.0 }));
-                        let f = faer::Mat::from_fn(n, n, |a, b| {
-                            if (a, b) == (i, j) || (a, b) == (j, i) {
-                                c64::new(1.0, 0.0)
-                            } else {
-                                c64::new(0.0, 0.0)
-                            }
-                        });
-                        lmi.push((next, f));
-                        next += 1;
-                    }
-                }
-                let refs: Vec<(usize, faer::MatRef<'_, c64>)> =
-                    lmi.iter().map(|(k, f)| (*k, f.as_ref())).collect();
-                lp.add_lmi(None, &refs);
-            }
-            for row in &eq {
-                lp.add_equality(row, 0.0);
-            }
-        }
         let mut norm_row = vec![0.0; r + 1];
         let mut row: Vec<(usize, f64)> = Vec::with_capacity(nv);
         for (j, (p, &(n0, m0))) in self.points.iter().zip(w).enumerate() {
@@ -254,64 +222,84 @@ impl Problem {
             // s − (N/u − λM)/M⁰ ≥ 0
             row.clear();
             for i in 0..=r {
-                row.push((i, -phi[i] / (p.hi * m0)));
-                row.push((r + 1 + i, lambda * phi[i] / m0));
+                row.push((i, -phi[i] * scale[i] / (p.hi * m0)));
+                row.push((r + 1 + i, lambda * phi[i] * scale[r + 1 + i] / m0));
             }
             row.push((si, 1.0));
             lp.add_nonnegative(&row, 0.0);
             // s − (ℓM − λN)/N⁰ ≥ 0
             row.clear();
             for i in 0..=r {
-                row.push((i, lambda * phi[i] / n0));
-                row.push((r + 1 + i, -p.lo * phi[i] / n0));
+                row.push((i, lambda * phi[i] * scale[i] / n0));
+                row.push((r + 1 + i, -p.lo * phi[i] * scale[r + 1 + i] / n0));
             }
             row.push((si, 1.0));
             lp.add_nonnegative(&row, 0.0);
-            // M ≥ 0
+            // M ≥ 0 and N ≥ 0 at the point
             row.clear();
             for i in 0..=r {
-                row.push((r + 1 + i, phi[i] / m0));
+                row.push((r + 1 + i, phi[i] * scale[r + 1 + i] / m0));
+            }
+            lp.add_nonnegative(&row, 0.0);
+            row.clear();
+            for i in 0..=r {
+                row.push((i, phi[i] * scale[i] / n0));
             }
             lp.add_nonnegative(&row, 0.0);
         }
         let norm: Vec<(usize, f64)> =
-            norm_row.iter().enumerate().map(|(i, &v)| (r + 1 + i, v)).collect();
+            norm_row.iter().enumerate().map(|(i, &v)| (r + 1 + i, v * scale[r + 1 + i])).collect();
         lp.add_equality(&norm, self.samples as f64);
         let mut q = vec![0.0; nv];
         q[si] = 1.0;
         let sol = lp.solve(&q)?;
         match sol.outcome {
             SdpOutcome::Solved | SdpOutcome::AlmostSolved => {
-                let num = sol.z[..=r].to_vec();
-                let den = sol.z[r + 1..2 * r + 2].to_vec();
+                let num = (0..=r).map(|i| sol.z[i] * scale[i]).collect();
+                let den = (0..=r).map(|i| sol.z[r + 1 + i] * scale[r + 1 + i]).collect();
                 Ok(Some((num, den, sol.z[si])))
             }
             SdpOutcome::Failed(_) => Ok(None),
         }
     }
 
+    /// The value of the Dinkelbach LP's objective at `(num, den)` (the start, feasible for
+    /// the LP): the optimum can only be lower, so a solver answer above it is a failed solve.
+    fn lp_value_at(&self, lambda: f64, w: &[(f64, f64)], num: &[f64], den: &[f64]) -> f64 {
+        let r = num.len() - 1;
+        let mut s = f64::NEG_INFINITY;
+        for (p, &(n0, m0)) in self.points.iter().zip(w) {
+            let phi = basis(p.x, r);
+            let (n, m) = (dot(&phi, num), dot(&phi, den));
+            s = s.max((n / p.hi - lambda * m) / m0).max((p.lo * m - lambda * n) / n0);
+        }
+        s
+    }
+
+    /// The error (nepers of |D|², over the bands) of `(num, den)` lifted to degree r on all
+    /// points, `None` if N or M is not positive at every point or has a root on the positive
+    /// real axis (a zero or pole of D on the jω axis).
+    pub(crate) fn certified_level(&self, num: &[f64], den: &[f64]) -> Option<f64> {
+        let level = self.level_of(num, den)?;
+        match Self::axis_roots(num, den) {
+            Ok(c) if c.is_empty() => Some(level),
+            _ => None,
+        }
+    }
+
     /// The log-Chebyshev fit of order r by Dinkelbach steps and bisection from `start` (ascending
     /// coefficients of N, M of degree ≤ r, positive at every point; raised to degree r by
-    /// the common factor (1 + x)ᵏ, which leaves N/M unchanged). `None` when no LP gave a
-    /// better level than the start.
+    /// the common factor (1 + x)ᵏ, which leaves N/M unchanged). The iteration stops early
+    /// once every level below `give_up` is shown infeasible (the caller only needs to know
+    /// that this order cannot reach it). `None` when no LP gave a better level than the
+    /// start.
     pub(crate) fn fit(
         &mut self,
         r: usize,
         start: (&[f64], &[f64]),
+        give_up: f64,
     ) -> Result<Option<RatioFit>, DscaleError> {
-        let lift = |c: &[f64]| -> Vec<f64> {
-            let mut v = c.to_vec();
-            while v.len() < r + 1 {
-                let mut next = vec![0.0; v.len() + 1];
-                for (i, x) in v.iter().enumerate() {
-                    next[i] += x;
-                    next[i + 1] += x;
-                }
-                v = next;
-            }
-            v
-        };
-        let (mut num0, mut den0) = (lift(start.0), lift(start.1));
+        let (mut num0, mut den0) = (lift(start.0, r), lift(start.1, r));
         let Some(mut level) = self.level_of(&num0, &den0) else { return Ok(None) };
         let level_start = level;
         let mut solves = 0;
@@ -320,18 +308,31 @@ impl Problem {
         let mut lo = 0.0_f64;
         // Pure Dinkelbach steps (t = level) while they gain much; bisection steps otherwise.
         let mut dinkelbach = true;
-        while solves < tol::FIT_MAX_SOLVES && level - lo > tol::FIT_T_ABS + tol::FIT_T_REL * level {
+        while solves < tol::FIT_MAX_SOLVES
+            && level - lo > tol::FIT_T_ABS + tol::FIT_T_REL * level
+            && lo <= give_up
+        {
             let t = if dinkelbach { level } else { 0.5 * (lo + level) };
             let w = self.weights(&num0, &den0);
+            let scale = coefficient_scale(&num0, &den0);
             solves += 1;
-            let sol = self.dinkelbach_lp(t.exp(), &w, r)?;
-            let Some((num, den, _)) = sol.filter(|x| x.2 < -tol::FIT_MARGIN_FLOOR) else {
-                // No solution with every ratio below e^t (or a solver failure: treated
-                // alike, since only certified solutions are ever kept).
+            let lambda = t.exp();
+            let sol = self.dinkelbach_lp(lambda, &w, r, &scale)?;
+            let s_start = self.lp_value_at(lambda, &w, &num0, &den0);
+            let Some((num, den, s)) = sol else {
+                // A solver failure proves nothing: stop at the certified solution.
+                break;
+            };
+            if s > s_start + tol::FIT_MARGIN_FLOOR {
+                // Worse than a known feasible point: an inaccurate solve, not a proof.
+                break;
+            }
+            if s >= -tol::FIT_MARGIN_FLOOR {
+                // No solution with every ratio below e^t.
                 lo = t;
                 dinkelbach = false;
                 continue;
-            };
+            }
             let cuts = Self::axis_roots(&num, &den)?;
             if !cuts.is_empty() {
                 if cuts_left == 0 {
@@ -355,11 +356,37 @@ impl Problem {
             level = new_level;
         }
         if level < level_start {
-            Ok(Some(RatioFit { num: num0, den: den0, level, solves }))
+            Ok(Some(RatioFit { num: num0, den: den0, level, lower: lo, solves }))
         } else {
             Ok(None)
         }
     }
+}
+
+/// `c` raised to degree r by the factor (1 + x)ᵏ.
+pub(crate) fn lift(c: &[f64], r: usize) -> Vec<f64> {
+    let mut v = c.to_vec();
+    while v.len() < r + 1 {
+        let mut next = vec![0.0; v.len() + 1];
+        for (i, x) in v.iter().enumerate() {
+            next[i] += x;
+            next[i + 1] += x;
+        }
+        v = next;
+    }
+    v
+}
+
+/// Magnitudes of the coefficients of N and M, floored at [`tol::FIT_COEFF_FLOOR`] times the
+/// largest of each polynomial: the LP's variable scaling.
+fn coefficient_scale(num: &[f64], den: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(num.len() + den.len());
+    for c in [num, den] {
+        let big = c.iter().map(|v| v.abs()).fold(0.0_f64, f64::max);
+        let floor = if big > 0.0 && big.is_finite() { tol::FIT_COEFF_FLOOR * big } else { 1.0 };
+        out.extend(c.iter().map(|v| v.abs().max(floor)));
+    }
+    out
 }
 
 /// Roots of the ascending-coefficient polynomial `c` (in the scaled x).
@@ -389,7 +416,7 @@ mod tests {
         let x: Vec<f64> = (0..21).map(|k| 10f64.powf(-2.0 + 0.2 * k as f64)).collect();
         let y: Vec<f64> = x.iter().map(|x| (1.0 + x) / (0.1 + x)).collect();
         let mut p = Problem::new(&x, &y, &vec![1.0; x.len()]);
-        let f = p.fit(1, (&[1.0], &[1.0])).unwrap().unwrap();
+        let f = p.fit(1, (&[1.0], &[1.0]), f64::INFINITY).unwrap().unwrap();
         assert!(f.level < 2e-3, "level {}", f.level);
     }
 }
