@@ -14,8 +14,11 @@ use faer::{Mat, MatRef, c64};
 use crate::care_qz::Time;
 use crate::check;
 use crate::error::RiccatiError;
-use crate::newton::{Linearization, refine};
-use crate::tol::{EPS, NEWTON_MAX_ITER, SINGULAR_R_FACTOR};
+use crate::newton::{Linearization, Refined, refine};
+use crate::tol::{
+    EPS, G_RANK_FACTOR, NEAR_SINGULAR_RESIDUAL, NEWTON_MAX_ITER, SINGULAR_R_FACTOR,
+    SINGULAR_U11_FACTOR,
+};
 
 /// Data of a continuous algebraic Riccati equation
 /// `AᵀX + XA − (XB + S)R⁻¹(BᵀX + Sᵀ) + Q = 0`.
@@ -51,8 +54,10 @@ pub struct CareOptions {
     /// The algorithm.
     pub method: CareMethod,
     /// Maximum number of Newton (Kleinman) refinement steps after the direct solve
-    /// (`0` disables refinement). Steps are only taken while they reduce the residual and
-    /// it is above `ε`. Default [`NEWTON_MAX_ITER`].
+    /// (`0` disables refinement), with the exact line search of Benner & Byers. Steps are
+    /// only kept while they reduce the residual; refinement stops below `n·ε` or when a full
+    /// step gains less than a factor 10 ([`crate::tol::NEWTON_STALL_RATIO`]). Default
+    /// [`NEWTON_MAX_ITER`].
     pub refine_steps: usize,
     /// Relative tolerance of the imaginary-axis test: an eigenvalue with `|Re λ| ≤
     /// imag_axis_tol · ‖H‖₁` counts as being on the axis. `0.0` selects the default
@@ -115,12 +120,17 @@ pub struct CareSolution {
 ///   within tolerance of) the imaginary axis, e.g. `(A, B)` not stabilizable or `(Q, A)` with
 ///   unobservable modes on the axis.
 /// * [`RiccatiError::NoStabilizingSolution`] if the stable subspace is not a graph.
+/// * [`RiccatiError::NotStabilizing`] if the refined solution's closed loop is not stable
+///   (the equation is too ill conditioned for working precision; never returned as `Ok`).
 /// * [`RiccatiError::Linalg`] if a Schur/QZ iteration fails or reordering is rejected.
 ///
 /// # Method
 ///
-/// [`CareMethod::Schur`]: Laub (1979); [`CareMethod::ExtendedPencil`]: Van Dooren (1981);
-/// then Newton–Kleinman refinement (Kleinman 1968) in residual-correction form.
+/// [`CareMethod::Schur`]: Laub (1979), on the Hamiltonian scaled by SB02MD's scalar and
+/// Benner's symplectic balancing; [`CareMethod::ExtendedPencil`]: Van Dooren (1981); then
+/// Newton–Kleinman refinement (Kleinman 1968) in residual-correction form with the exact
+/// line search of Benner & Byers (1998). `R` may be indefinite (nonsingular): that is the
+/// H∞ equation in factored form, which `synth` uses.
 ///
 /// # Numerical aspects
 ///
@@ -183,9 +193,18 @@ pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, Ric
         let relres = if denom > 0.0 { check::frob(res.as_ref()) / denom } else { 0.0 };
         Ok(Linearization { residual: res, relres, closed_loop: p.a - p.b * &k })
     };
-    let (x, lin, refinement_steps) = refine(Time::Continuous, x, eval, opts.refine_steps)?;
+    // 𝓡(X + tΔ) = (1 − t)𝓡(X) − t² ΔBR⁻¹BᵀΔ along a Newton direction Δ.
+    let curvature = |d: &Mat<f64>| -> Mat<f64> {
+        let db = d * p.b;
+        let mut v = -(&db * lu.solve(db.transpose()));
+        check::symmetrize(&mut v);
+        v
+    };
+    let Refined { x, lin, steps: refinement_steps } =
+        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps)?;
     let k = lu.solve((&x * p.b + &s).transpose());
     let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+    check_stabilizing(&closed_loop_poles, lin.relres, rcond)?;
     Ok(CareSolution {
         x,
         k,
@@ -234,12 +253,30 @@ pub struct HamiltonianSolution {
 ///   imaginary axis when some `|Re λ| ≤ tol·‖H‖₁`: no stabilizing solution exists (for H∞:
 ///   `γ` is too small).
 /// * [`RiccatiError::NoStabilizingSolution`] if the stable subspace is not a graph (H∞: the
-///   Riccati solution would be infinite).
+///   Riccati solution would be infinite), or its basis `U₁₁` is singular to working precision.
+/// * [`RiccatiError::NotStabilizing`] if the refined solution's closed loop `A + GX` is not
+///   stable: the stable subspace was found but `X` formed from it is wrong (rcond of `U₁₁`
+///   near ε). A "solution" that is not stabilizing is never returned.
+/// * [`RiccatiError::Linalg`] if the Schur iteration fails or a swap of the reordering is
+///   rejected (Bai–Demmel tests).
 ///
 /// # Method
 ///
-/// Laub's Schur method on the Hamiltonian (with the scalar scaling of SLICOT `SB02MD`), then
-/// Newton–Kleinman refinement.
+/// Laub's Schur method on the Hamiltonian, scaled by the scalar of SLICOT `SB02MD` and by
+/// Benner's (2001) symplectic balancing, with the reordered form checked; then
+/// Newton–Kleinman refinement with the exact line search of Benner & Byers (1998), which for
+/// the indefinite equation is the same iteration (the derivative of the residual is the
+/// Lyapunov operator of `A + GX`). The quadratic term is evaluated in factored form,
+/// `XGX = (XW)S(XW)ᵀ` with `G = WSWᵀ` (`S = ±1`, from the eigendecomposition of `G`).
+///
+/// # Numerical aspects
+///
+/// For large `X` (random unstable plants with few inputs reach `‖X‖ ~ 10¹⁰` at n = 50) the
+/// unfactored `(XG)X` has a rounding error `ε‖X‖²‖G‖` far above the residual, which stalled
+/// the refinement at relative residuals ~10⁻⁵ with non-stabilizing results (session 1). The
+/// factored form fixes that for the equation *as given*; when `G` itself is formed from
+/// factors (`B₁B₁ᵀ/γ² − B₂B₂ᵀ`), its rounding is a perturbation of the data of that same
+/// size, and [`care`] with the factors (indefinite `R`) solves the plant's equation exactly.
 ///
 /// # Example
 ///
@@ -274,17 +311,60 @@ pub fn care_hamiltonian(
     }
     let neg_g = Mat::from_fn(n, n, |i, j| -0.5 * (g[(i, j)] + g[(j, i)]));
     let (x, rcond) = crate::care_schur::solve(a, neg_g.as_ref(), q, opts.imag_axis_tol)?;
+    // The quadratic term is evaluated in the factored form XGX = (XW)S(XW)ᵀ, G = WSWᵀ: for a
+    // large X whose dominant directions are nearly orthogonal to the range of G (typical of
+    // H∞ problems near their limits) the unfactored (XG)X has a rounding error of
+    // ε‖X‖²‖G‖, far above the quadratic term itself, which stalls the Newton refinement.
+    let (w, sgn) = signed_factor(g)?;
     let eval = |x: &Mat<f64>| -> Result<Linearization, RiccatiError> {
         let atx = a.transpose() * x;
-        let quad = x * g * x;
+        let xw = x * &w;
+        let xws = scale_cols(&xw, &sgn);
+        let mut quad = &xws * xw.transpose();
+        check::symmetrize(&mut quad);
         let res = &atx + atx.transpose() + &quad + q;
         let denom = 2.0 * check::frob(atx.as_ref()) + check::frob(quad.as_ref()) + check::frob(q);
         let relres = if denom > 0.0 { check::frob(res.as_ref()) / denom } else { 0.0 };
-        Ok(Linearization { residual: res, relres, closed_loop: a + g * x })
+        // A + GX = A + W S (XW)ᵀ.
+        Ok(Linearization { residual: res, relres, closed_loop: a + &w * xws.transpose() })
     };
-    let (x, lin, refinement_steps) = refine(Time::Continuous, x, eval, opts.refine_steps)?;
+    // 𝓡(X + tΔ) = (1 − t)𝓡(X) + t² ΔGΔ along a Newton direction Δ.
+    let curvature = |d: &Mat<f64>| -> Mat<f64> {
+        let dw = d * &w;
+        let mut v = scale_cols(&dw, &sgn) * dw.transpose();
+        check::symmetrize(&mut v);
+        v
+    };
+    let Refined { x, lin, steps: refinement_steps } =
+        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps)?;
     let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+    check_stabilizing(&closed_loop_poles, lin.relres, rcond)?;
     Ok(HamiltonianSolution { x, closed_loop_poles, residual: lin.relres, rcond, refinement_steps })
+}
+
+/// A signed factorization `G = W diag(s) Wᵀ` (`s = ±1`) of the symmetric `g` from its
+/// eigendecomposition, `W = V|Λ|^{1/2}`, dropping eigenvalues with
+/// `|λ| ≤ G_RANK_FACTOR · n · ε · max|λ|` (a backward error of that relative size in `G`).
+fn signed_factor(g: MatRef<'_, f64>) -> Result<(Mat<f64>, Vec<f64>), RiccatiError> {
+    let n = g.nrows();
+    if n == 0 {
+        return Ok((Mat::zeros(0, 0), Vec::new()));
+    }
+    let evd = g.self_adjoint_eigen(faer::Side::Lower).map_err(|_| {
+        linalg::LinalgError::NoConvergence { what: "eigendecomposition of G", iterations: 0 }
+    })?;
+    let (u, lam) = (evd.U(), evd.S().column_vector());
+    let lmax = (0..n).fold(0.0f64, |m, i| m.max(lam[i].abs()));
+    let keep: Vec<usize> =
+        (0..n).filter(|&i| lam[i].abs() > G_RANK_FACTOR * n as f64 * EPS * lmax).collect();
+    let w = Mat::from_fn(n, keep.len(), |i, j| u[(i, keep[j])] * lam[keep[j]].abs().sqrt());
+    let sgn = keep.iter().map(|&i| lam[i].signum()).collect();
+    Ok((w, sgn))
+}
+
+/// `M diag(s)`.
+fn scale_cols(m: &Mat<f64>, s: &[f64]) -> Mat<f64> {
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * s[j])
 }
 
 /// Checks sizes, finiteness and symmetry of a CARE/DARE problem; returns `(n, m)`.
@@ -304,6 +384,29 @@ pub(crate) fn check_problem(p: &CareProblem<'_>) -> Result<(usize, usize), Ricca
     check::symmetric("Q", p.q)?;
     check::symmetric("R", p.r)?;
     Ok((n, m))
+}
+
+/// Errors with [`RiccatiError::NotStabilizing`] unless every closed-loop pole has
+/// `Re λ < 0`, and with [`RiccatiError::NoStabilizingSolution`] if the stable-subspace basis
+/// was singular to working precision and refinement did not bring the residual below
+/// [`NEAR_SINGULAR_RESIDUAL`].
+pub(crate) fn check_stabilizing(
+    poles: &[c64],
+    residual: f64,
+    rcond: f64,
+) -> Result<(), RiccatiError> {
+    if rcond <= SINGULAR_U11_FACTOR * EPS
+        && (residual > NEAR_SINGULAR_RESIDUAL || residual.is_nan())
+    {
+        let n = poles.len();
+        return Err(RiccatiError::NoStabilizingSolution { rcond, stable: n, n });
+    }
+    match poles.iter().copied().max_by(|a, b| a.re.total_cmp(&b.re)) {
+        Some(eigenvalue) if eigenvalue.re >= 0.0 || eigenvalue.re.is_nan() => {
+            Err(RiccatiError::NotStabilizing { eigenvalue, residual, rcond })
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Eigenvalues of a (closed-loop) matrix.

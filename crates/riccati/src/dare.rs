@@ -22,7 +22,7 @@ use crate::care::{CareProblem, check_problem, poles};
 use crate::care_qz::Time;
 use crate::check;
 use crate::error::RiccatiError;
-use crate::newton::{Linearization, refine};
+use crate::newton::{Linearization, Refined, refine};
 use crate::tol::{EPS, NEWTON_MAX_ITER, SINGULAR_R_FACTOR};
 
 /// Data of a discrete algebraic Riccati equation (the same matrices as a CARE).
@@ -142,7 +142,8 @@ pub fn dare(p: &DareProblem<'_>, opts: &DareOptions) -> Result<DareSolution, Ric
         let relres = if denom > 0.0 { check::frob(res.as_ref()) / denom } else { 0.0 };
         Ok(Linearization { residual: res, relres, closed_loop: p.a - p.b * &k })
     };
-    let (x, lin, refinement_steps) = refine(Time::Discrete, x, eval, opts.refine_steps)?;
+    let Refined { x, lin, steps: refinement_steps } =
+        refine(Time::Discrete, x, eval, None, opts.refine_steps)?;
     let (k, _) = gain(&x)?;
     let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
     Ok(DareSolution { x, k, closed_loop_poles, residual: lin.relres, rcond, refinement_steps })

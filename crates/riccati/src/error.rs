@@ -102,6 +102,21 @@ pub enum RiccatiError {
         /// Required number (the state dimension).
         n: usize,
     },
+    /// The Schur (or QZ) solution, refined by Newton's method, is not stabilizing: a
+    /// closed-loop eigenvalue is not in the open left half plane. The stable subspace was
+    /// computed, but so ill conditioned (`rcond` of its basis near `ε`) that the solution
+    /// formed from it is wrong; a result with unstable "closed-loop poles" is never returned.
+    #[error(
+        "the computed solution is not stabilizing: closed-loop eigenvalue {eigenvalue} (relative residual {residual:e}, rcond of the stable-subspace basis {rcond:e}); the equation is too ill conditioned for working precision"
+    )]
+    NotStabilizing {
+        /// The closed-loop eigenvalue with the largest real part.
+        eigenvalue: c64,
+        /// Relative residual of the returned iterate.
+        residual: f64,
+        /// Reciprocal condition number of the basis block `U₁₁`.
+        rcond: f64,
+    },
     /// `R` is singular to working precision, so `R⁻¹` cannot be formed. The extended-pencil
     /// method ([`crate::CareMethod::ExtendedPencil`]) does not invert `R` and may still work.
     #[error(

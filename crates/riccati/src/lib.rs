@@ -6,10 +6,12 @@
 //! * [`lyap`], [`dlyap`] — `AX + XAᵀ + Q = 0`, `AXAᵀ − X + Q = 0` (Bartels–Stewart,
 //!   Barraud/Kitagawa); [`lyap_cholesky`], [`dlyap_cholesky`] — the Cholesky factor of the
 //!   solution for `Q = BBᵀ` without forming it (Hammarling).
-//! * [`care`] — `AᵀX + XA − (XB+S)R⁻¹(BᵀX+Sᵀ) + Q = 0` by the Hamiltonian Schur method
-//!   (Laub) or the extended pencil (Van Dooren, SLICOT `SB02OD`), with Newton–Kleinman
-//!   refinement; [`care_hamiltonian`] — `AᵀX + XA + XGX + Q = 0` for any symmetric `G`
-//!   (H∞); [`dare`] — the discrete equation on the extended symplectic pencil.
+//! * [`care`] — `AᵀX + XA − (XB+S)R⁻¹(BᵀX+Sᵀ) + Q = 0` (any nonsingular symmetric `R`,
+//!   indefinite for H∞) by the Hamiltonian Schur method (Laub, with Benner's symplectic
+//!   balancing) or the extended pencil (Van Dooren, SLICOT `SB02OD`), with Newton–Kleinman
+//!   refinement and exact line search (Benner & Byers); [`care_hamiltonian`] —
+//!   `AᵀX + XA + XGX + Q = 0` for any symmetric `G` (H∞); [`dare`] — the discrete equation
+//!   on the extended symplectic pencil.
 //! * [`lqr`], [`dlqr`] — regulator gains; [`gram_c`], [`gram_o`], [`dgram_c`], [`dgram_o`]
 //!   and their `_cholesky` factors — Gramians of stable pairs.
 //!
@@ -26,6 +28,7 @@ mod check;
 mod dare;
 pub mod error;
 mod gram;
+mod hamiltonian_balance;
 mod lqr;
 mod lyap_bartels_stewart;
 mod lyap_hammarling;

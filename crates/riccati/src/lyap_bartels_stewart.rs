@@ -108,6 +108,20 @@ pub(crate) fn solve_with_schur(
     q: MatRef<'_, f64>,
     symmetric_q: bool,
 ) -> (Mat<f64>, f64, bool) {
+    let (x, near_singular) = solve_schur_form(t, z, q, symmetric_q);
+    let r = check::flip_transpose(t);
+    let sep = sep_estimate(t, r.as_ref());
+    (x, sep, near_singular)
+}
+
+/// `X` of `AX + XAᵀ + Q = 0` from the real Schur form `A = Z T Zᵀ` and the near-singularity
+/// flag, without the `sep` estimate (Newton steps need only the solution).
+pub(crate) fn solve_schur_form(
+    t: MatRef<'_, f64>,
+    z: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    symmetric_q: bool,
+) -> (Mat<f64>, bool) {
     let n = t.nrows();
     let r = check::flip_transpose(t);
     let qt = z.transpose() * q * z;
@@ -119,8 +133,7 @@ pub(crate) fn solve_with_schur(
     if symmetric_q {
         check::symmetrize(&mut x);
     }
-    let sep = sep_estimate(t, r.as_ref());
-    (x, sep, near_singular)
+    (x, near_singular)
 }
 
 /// Relative residual `‖AX + XAᵀ + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`.

@@ -48,22 +48,63 @@ pub const UNIT_CIRCLE_FACTOR: f64 = 100.0;
 /// `rcond₁(R) ≤ SINGULAR_R_FACTOR · ε` means `R` is singular to working precision.
 pub const SINGULAR_R_FACTOR: f64 = 1.0;
 
-/// Singularity test of the stable-subspace block `U₁₁` before `X = U₂₁ U₁₁⁻¹` is formed:
-/// `rcond₁(U₁₁) ≤ SINGULAR_U11_FACTOR · ε` means no stabilizing solution (SB02MD INFO = 5).
+/// Singularity test of the stable-subspace block `U₁₁` from which `X = U₂₁ U₁₁⁻¹` is
+/// formed: `rcond₁(U₁₁) ≤ SINGULAR_U11_FACTOR · ε` is SB02MD's INFO = 5 ("no stabilizing
+/// solution"). Here it is not final by itself: at that conditioning `X` is huge and
+/// inaccurate, but Newton refinement can still make it accurate, so such an `X` is kept when
+/// the refined solution is stabilizing with a relative residual below
+/// [`NEAR_SINGULAR_RESIDUAL`] (H∞ problems have `rcond(U₁₁) ≈ ε` at every γ when one of the
+/// two Riccati solutions is `~10¹⁶`; rejecting them made γ-bisection verdicts flip with the
+/// last bit of `rcond`).
 pub const SINGULAR_U11_FACTOR: f64 = 1.0;
 
+/// Acceptance of a solution whose stable-subspace basis was singular to working precision
+/// (see [`SINGULAR_U11_FACTOR`]): its refined relative residual must be below `10⁻⁸` (about
+/// `√ε`), i.e. Newton must have recovered at least half the working precision.
+pub const NEAR_SINGULAR_RESIDUAL: f64 = 1e-8;
+
 /// Default maximum number of Newton (Kleinman) refinement steps. Newton converges
-/// quadratically from the Schur solution, so two or three steps reach the attainable
-/// accuracy; the cap only guards against a stalled iteration.
-pub const NEWTON_MAX_ITER: usize = 8;
+/// quadratically from an accurate Schur solution, so one to three steps reach the attainable
+/// accuracy; from an ill-conditioned one (`rcond(U₁₁) ~ 10⁻¹²`) the line-searched iteration
+/// needs a few damped steps first. The cap only guards against a stalled iteration.
+pub const NEWTON_MAX_ITER: usize = 10;
 
-/// Newton refinement stops when a step reduces the relative residual by less than this
-/// factor: the residual has then reached its rounding-error floor.
-pub const NEWTON_STALL_RATIO: f64 = 0.5;
+/// Newton refinement stops when a full step reduces the relative residual by less than a
+/// factor `1/NEWTON_STALL_RATIO = 10`: a step in the quadratic regime gains far more, so
+/// the residual has reached its rounding floor, and another step would gain nothing (session
+/// 1 measured 4.44e-13 → 4.43e-13 for such a step at n = 200).
+pub const NEWTON_STALL_RATIO: f64 = 0.1;
 
-/// Newton refinement stops when the relative residual is below `NEWTON_TARGET_FACTOR · ε`:
-/// nothing more can be gained in double precision.
-pub const NEWTON_TARGET_FACTOR: f64 = 1.0;
+/// Stall test of the discrete (Hewer) refinement: it stops when a step reduces the relative
+/// residual by less than a factor 2. Without a line search its full steps from the QZ
+/// solution can gain less than 10× while still far above the floor (measured: 3·10⁻¹² →
+/// 3.3·10⁻¹³ → 3·10⁻¹⁴ on random 8-state DAREs), so the continuous rule
+/// [`NEWTON_STALL_RATIO`] would stop it too early.
+pub const NEWTON_STALL_RATIO_DISCRETE: f64 = 0.5;
+
+/// Newton refinement stops when the relative residual is below `NEWTON_TARGET_FACTOR · n · ε`.
+///
+/// The residual `AᵀX + XA + … + Q` is itself formed from `n`-term inner products, so its
+/// computed relative size has a rounding floor that grows with `n`: measured on random
+/// problems (`bench/peers.py`'s shapes, n = 20…200) the refined residuals level off at
+/// `2–14·n·ε` (1.0e-14 at n = 20, 1.6e-13 at 50, 2.0e-13 at 100, 4.4e-13 at 200). A target
+/// of `20·n·ε` is reached by the first step that lands on that floor, so the next step —
+/// which can gain nothing — is not taken (the old target `ε` was unreachable and always cost
+/// that wasted step, ≈ 17 % of `care` at n = 200). Steps whose gain is still large go on
+/// until [`NEWTON_STALL_RATIO`] stops them.
+pub const NEWTON_TARGET_FACTOR: f64 = 20.0;
+
+/// A Newton step counts as a full step (quadratic regime, where the stall test
+/// [`NEWTON_STALL_RATIO`] applies) when the exact line search returns `|t − 1| ≤
+/// NEWTON_FULL_STEP`; damped steps far from the solution gain less per step by design and do
+/// not stop the iteration.
+pub const NEWTON_FULL_STEP: f64 = 0.1;
+
+/// Grid points on `[0, 2]` on which the exact line search brackets the roots of the cubic
+/// derivative of the residual quartic before bisecting them: the cubic has at most three
+/// roots, and 64 cells resolve roots `1/32` apart, far closer than a useful step length
+/// distinction.
+pub const NEWTON_LINE_SEARCH_GRID: usize = 64;
 
 /// Stability test of `A` for Gramians: `Re λ ≥ −STABILITY_FACTOR · n · ε · ‖A‖₁` (continuous)
 /// or `|λ| ≥ 1 − STABILITY_FACTOR · n · ε · ‖A‖₁` (discrete) counts as unstable, since the
@@ -74,3 +115,20 @@ pub const STABILITY_FACTOR: f64 = 10.0;
 pub fn or_default(user: f64, default: f64) -> f64 {
     if user > 0.0 { user } else { default }
 }
+
+/// Parlett–Reinsch acceptance of a balancing step (LAPACK `gebal`'s 0.95): the symplectic
+/// balancing of the Hamiltonian scales an index pair only if that reduces the sum of its row
+/// and column norms to below this fraction, so that sweeps terminate and scalings that gain
+/// nothing are not taken.
+pub const BALANCE_GAIN: f64 = 0.95;
+
+/// Cap on the sweeps of the symplectic balancing. Each accepted step reduces a norm sum by
+/// the factor [`BALANCE_GAIN`], so sweeps end after `O(log(range of scales))` passes; the cap
+/// guards only against oscillation in floating point.
+pub const BALANCE_MAX_SWEEPS: usize = 100;
+
+/// Rank cut of the signed factorization `G = W·diag(±1)·Wᵀ` that `care_hamiltonian` uses to
+/// evaluate `XGX` in factored form: eigenvalues `|λ| ≤ G_RANK_FACTOR · n · ε · max|λ|` are
+/// dropped. They are at the rounding level of the eigendecomposition itself (whose backward
+/// error is `O(n·ε·‖G‖)`), so dropping them perturbs `G` by no more than computing it did.
+pub const G_RANK_FACTOR: f64 = 1.0;

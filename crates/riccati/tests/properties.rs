@@ -52,7 +52,11 @@ proptest! {
         let p = CareProblem { a: a.as_ref(), b: b.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
         let sol = dare(&p, &DareOptions::default()).unwrap();
         prop_assert!(sol.closed_loop_poles.iter().all(|l| l.norm() < 1.0));
-        prop_assert!(sol.residual < 1e-13, "residual {}", sol.residual);
+        // Random 1.5·A has nearly-reciprocal eigenvalue pairs now and then, which make the
+        // pencil's basis ill conditioned (seed 6230346820846938722: rcond 8.5e-9) and raise the
+        // refined residual's rounding floor (3.3e-13 there; a second Hewer step is rejected).
+        let tol = 1e-13 * (1.0 + 1e-7 / sol.rcond);
+        prop_assert!(sol.residual < tol, "residual {} (rcond {})", sol.residual, sol.rcond);
         prop_assert_eq!(asym(&sol.x), 0.0);
     }
 

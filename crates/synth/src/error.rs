@@ -116,6 +116,22 @@ pub enum SynthError {
         /// Why the last test failed.
         reason: String,
     },
+    /// The two-Riccati test certified `γ`, but the central controller computed in double
+    /// precision does not stabilize the plant, even after backing `γ` off: the closed loop
+    /// is so sensitive (gains of size `‖X∞‖`, `‖Y∞‖`) that rounding the controller's
+    /// matrices moves its poles across the imaginary axis. Typical of plants with many
+    /// unstable modes and few controls/measurements (`‖X∞‖ ≳ 10¹⁰`).
+    #[error(
+        "the central controller at γ = {gamma:e} (certified by the Riccati test; optimum above {gamma_lower:e}) does not stabilize the plant numerically: closed-loop pole with real part {max_real_pole:e}; the problem is too ill conditioned for working precision"
+    )]
+    ClosedLoopUnstable {
+        /// The last `γ` tried.
+        gamma: f64,
+        /// Largest `γ` shown infeasible.
+        gamma_lower: f64,
+        /// Largest real part of the computed closed-loop poles.
+        max_real_pole: f64,
+    },
     /// `D11 ≠ 0` makes the H2 norm of every closed loop with a strictly proper controller
     /// infinite.
     #[error(

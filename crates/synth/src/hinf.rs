@@ -141,6 +141,8 @@ pub struct HinfSolution {
 ///   [`SynthError::P12ImaginaryAxisZero`], [`SynthError::P21ImaginaryAxisZero`].
 /// * [`SynthError::InfeasibleAtUpperBound`] when the largest `γ` tried is infeasible.
 /// * [`SynthError::IllPosedLoop`] when the loop shift back for `D22` is singular.
+/// * [`SynthError::ClosedLoopUnstable`] when the central controller does not stabilize the
+///   plant numerically even after backing `γ` off (never an `Ok` with an unstable loop).
 ///
 /// # Method
 ///
@@ -152,7 +154,11 @@ pub struct HinfSolution {
 ///
 /// The controller at `γ` close to `γ_opt` is ill conditioned (`I − γ⁻²Y∞X∞` nearly
 /// singular, reported in [`HinfSolution::rcond_coupling`]); if the computed closed loop is
-/// not stable, `γ` is raised a little (at most [`tol::BACKOFF_STEPS`] times).
+/// not stable, `γ` is raised a little (at most [`tol::BACKOFF_STEPS`] times). The Riccati
+/// solutions are refined by Newton's method in factored form (`riccati::care_hamiltonian`),
+/// which keeps plants with `‖X∞‖` up to about 10¹¹ solvable; beyond that the closed loop of
+/// any double-precision controller is too sensitive to be certified stable
+/// ([`SynthError::ClosedLoopUnstable`]).
 ///
 /// # Example
 ///
@@ -299,8 +305,13 @@ fn riccati_method(
         let controller = k.into_ss()?;
         let closed_loop = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
         let stable = statespace::analysis::is_stable(&closed_loop)?;
-        if stable || backoff >= tol::BACKOFF_STEPS || opts.gamma_range.is_some_and(|(a, b)| a == b)
-        {
+        let fixed_gamma = opts.gamma_range.is_some_and(|(a, b)| a == b);
+        if !stable && (backoff >= tol::BACKOFF_STEPS || fixed_gamma) {
+            let poles = statespace::analysis::poles(&closed_loop)?;
+            let max_real_pole = poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+            return Err(SynthError::ClosedLoopUnstable { gamma, gamma_lower: lo, max_real_pole });
+        }
+        if stable {
             let controller = controller
                 .with_input_names(p.plant.output_names()[parts.p1()..].to_vec())?
                 .with_output_names(p.plant.input_names()[parts.m1()..].to_vec())?;

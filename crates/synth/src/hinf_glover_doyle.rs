@@ -26,7 +26,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
-use riccati::{CareOptions, RiccatiError, care_hamiltonian};
+use riccati::{CareOptions, CareProblem, RiccatiError, care};
 
 use crate::error::Result;
 use crate::plant::{Controller, Parts, frob};
@@ -162,31 +162,56 @@ fn eig_sym(m: MatRef<'_, f64>) -> Result<Vec<f64>> {
     })
 }
 
-/// Solves `AᵀX + XA + XGX + Q = 0` for the H∞ Hamiltonian built from `(a, b, c, d, r)`:
-/// `A_x = A − B R⁻¹ Dᵀ C`, `G = −B R⁻¹ Bᵀ`, `Q = Cᵀ(I − D R⁻¹ Dᵀ)C`. Returns `Ok(None)`
-/// with the reason when no stabilizing solution exists.
+/// Solves the H∞ Riccati equation of `(a, b, c, d)` at `γ`,
+/// `AᵀX + XA − (XB + CᵀD)R⁻¹(BᵀX + DᵀC) + CᵀC = 0` with `R = DᵀD − diag(γ²I_{m1}, 0)`
+/// (the Hamiltonian of the module documentation), as an indefinite-`R` CARE in factored
+/// form. The first `m1` (exogenous) columns of `B` and `D` are scaled by `1/γ`, which leaves
+/// `X` unchanged and makes `R` well conditioned (`R̃ = Γ⁻¹RΓ⁻¹`, `Γ = diag(γI, I)`: for the
+/// normalised plant `R̃ = diag(D11ᵀD11/γ² − I, I)`-like instead of `diag(−γ²I, I)`).
+/// Passing the factors `B̃`, `R̃` (after eliminating the cross term) rather than
+/// `G = −B̃R̃⁻¹B̃ᵀ` lets the Newton refinement evaluate the quadratic term as
+/// `(XB̃)R̃⁻¹(B̃ᵀX)`, exactly for the plant's data: when `‖X‖` is large (10¹⁰ and more for plants with many unstable modes and
+/// few controls) the rounding of a formed `G` alone makes the residual ~10⁻⁵. Returns
+/// `Ok(Err(reason))` when no stabilizing solution exists at this `γ`.
 fn hinf_riccati(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
     d: MatRef<'_, f64>,
-    r: MatRef<'_, f64>,
+    gamma: f64,
+    m1: usize,
     opts: &CareOptions,
-) -> Result<std::result::Result<riccati::HamiltonianSolution, String>> {
+) -> Result<std::result::Result<riccati::CareSolution, String>> {
+    let inv = |j: usize| if j < m1 { 1.0 / gamma } else { 1.0 };
+    let bs = Mat::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] * inv(j));
+    let ds = Mat::from_fn(d.nrows(), d.ncols(), |i, j| d[(i, j)] * inv(j));
+    let mut r = ds.transpose() * &ds;
+    for i in 0..m1 {
+        r[(i, i)] -= 1.0;
+    }
+    symmetrize(&mut r);
+    // R̃ singular to working precision: γ is too close to a value where the problem
+    // degenerates (e.g. γ → 0 for a plant whose optimum is 0); no certificate here.
+    let rc = if r.nrows() == 0 { 1.0 } else { linalg::cond::rcond1(r.as_ref())? };
+    if rc <= tol::SINGULAR_RCOND * r.nrows() as f64 * tol::EPS {
+        return Ok(Err(format!(
+            "R = D1•ᵀD1• − γ²I is singular to working precision at this γ (rcond = {rc:e})"
+        )));
+    }
+    // The cross term is eliminated first, A_x = A − B̃R̃⁻¹D̃ᵀC and Q = Cᵀ(I − D̃R̃⁻¹D̃ᵀ)C with
+    // the small inner factor formed before C: when Q vanishes in exact arithmetic (a square
+    // D21 makes Y∞ = 0) it is then computed as 0 to rounding, where Q − SR̃⁻¹Sᵀ would leave a
+    // noise of ε‖C‖² that the Riccati solution amplifies into a spuriously indefinite X.
     let lu = r.partial_piv_lu();
-    let rinv_dtc = lu.solve(d.transpose() * c);
-    let rinv_bt = lu.solve(b.transpose());
-    let rinv_dt = lu.solve(d.transpose());
-    let ax = a - b * &rinv_dtc;
-    let mut g = -(b * &rinv_bt);
-    symmetrize(&mut g);
-    let mut inner = -(d * &rinv_dt);
+    let ax = a - &bs * lu.solve(ds.transpose() * c);
+    let mut inner = -(&ds * lu.solve(ds.transpose()));
     for i in 0..inner.nrows() {
         inner[(i, i)] += 1.0;
     }
     let mut q = c.transpose() * &inner * c;
     symmetrize(&mut q);
-    match care_hamiltonian(ax.as_ref(), g.as_ref(), q.as_ref(), opts) {
+    let prob = CareProblem { a: ax.as_ref(), b: bs.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
+    match care(&prob, opts) {
         Ok(sol) => {
             // Imaginary-axis eigenvalues of the H∞ Hamiltonian are defective where they
             // leave the axis, so they are computed off it by O(√ε)|λ|, which the riccati
@@ -207,6 +232,10 @@ fn hinf_riccati(
             e @ (RiccatiError::ImaginaryAxisEigenvalues { .. }
             | RiccatiError::NoStabilizingSolution { .. }
             | RiccatiError::SingularEquation { .. }
+            // The stable subspace was found but its basis is so ill conditioned that the
+            // refined solution is not stabilizing: at this γ the Riccati solution is beyond
+            // working precision, which the bisection treats as infeasible.
+            | RiccatiError::NotStabilizing { .. }
             // A rejected Schur swap means the stable and antistable eigenvalues cannot be
             // separated at working accuracy at this γ — the same verdict as eigenvalues on
             // the axis: no stabilizing solution here, so the bisection moves γ up.
@@ -241,7 +270,8 @@ pub(crate) fn test_gamma(
         bb.as_ref(),
         p.c1.as_ref(),
         d1dot.as_ref(),
-        r.as_ref(),
+        gamma,
+        m1,
         opts,
     )? {
         Ok(s) => s,
@@ -261,7 +291,8 @@ pub(crate) fn test_gamma(
         cc.transpose(),
         p.b1.transpose(),
         ddot1.transpose(),
-        rt.as_ref(),
+        gamma,
+        p1,
         opts,
     )? {
         Ok(s) => s,

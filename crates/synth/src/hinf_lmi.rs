@@ -24,9 +24,20 @@
 //! R. E. Skelton, *Automatica* 30(8) (1994); clarabel: P. Goulart, Y. Chen (2024),
 //! arXiv:2405.12762.
 //!
+//! Robustness: no SDP status is trusted or rejected on its own. Every certificate is
+//! verified on the returned point — the smallest cone eigenvalue of the slack `b − Az`
+//! ([`Sdp::min_slack`]) gives the strictness the point actually achieves — so stalled solves
+//! (`InsufficientProgress`, `AlmostSolved`) whose points are good are used, and "solved" ones
+//! whose points are not are not. The strictness variables are bounded on both sides
+//! (`−γ ≤ t ≤ γ`), which keeps clarabel from stalling far from the feasible set. When the
+//! γ-minimisation itself fails, γ is bisected on the verified strictness SDP instead.
+//!
 //! Architecture note: this module uses clarabel directly, which breaks the invariant "only
-//! `dscale` depends on clarabel"; see the crate report for the plan to move [`Sdp`] into
-//! `dscale`.
+//! `dscale` depends on clarabel". `dscale`'s `lmi::builder::SdpBuilder` is the same
+//! assembler but `pub(crate)`; moving to it needs `dscale` to export it (a public
+//! `dscale::lmi` module with `SdpBuilder::{new, add_lmi (real and Hermitian), add_nonnegative,
+//! add_equality, solve_with(tol)}`, a public `SdpSolution { z, outcome }` and a
+//! `min_slack`-style verification), see the crate report.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -127,6 +138,51 @@ impl Sdp {
         self.cones.push(SupportedConeT::NonnegativeConeT(1));
     }
 
+    /// The smallest eigenvalue, over all cones, of the slack `b − Az` at `z` (for a
+    /// nonnegative cone: the entry itself); `−∞` for a non-finite `z`. A solution whose
+    /// slack is `≥ −δ` satisfies every constraint to within `δ` whatever the solver's status
+    /// says: the LMI method verifies its certificates with this instead of trusting
+    /// `AlmostSolved`/`InsufficientProgress` (or rejecting them outright).
+    fn min_slack(&self, z: &[f64]) -> f64 {
+        if z.len() != self.nvars || z.iter().any(|v| !v.is_finite()) {
+            return f64::NEG_INFINITY;
+        }
+        let mut slack = self.b.clone();
+        for k in 0..self.ti.len() {
+            slack[self.ti[k]] -= self.tv[k] * z[self.tj[k]];
+        }
+        let mut row = 0;
+        let mut worst = f64::INFINITY;
+        for cone in &self.cones {
+            match *cone {
+                SupportedConeT::NonnegativeConeT(m) => {
+                    for v in &slack[row..row + m] {
+                        worst = worst.min(*v);
+                    }
+                    row += m;
+                }
+                SupportedConeT::PSDTriangleConeT(d) => {
+                    let mut m = Mat::<f64>::zeros(d, d);
+                    for c in 0..d {
+                        for r in 0..=c {
+                            let v = slack[row + c * (c + 1) / 2 + r];
+                            let v = if r == c { v } else { v / std::f64::consts::SQRT_2 };
+                            m[(r, c)] = v;
+                            m[(c, r)] = v;
+                        }
+                    }
+                    match m.self_adjoint_eigenvalues(faer::Side::Lower) {
+                        Ok(ev) => worst = worst.min(ev.first().copied().unwrap_or(0.0)),
+                        Err(_) => return f64::NEG_INFINITY,
+                    }
+                    row += d * (d + 1) / 2;
+                }
+                _ => return f64::NEG_INFINITY,
+            }
+        }
+        worst
+    }
+
     fn solve(&self, q: &[f64]) -> Result<SdpResult> {
         let p = CscMatrix::<f64>::zeros((self.nvars, self.nvars));
         let a = CscMatrix::new_from_triplets(
@@ -147,6 +203,17 @@ impl Sdp {
             .map_err(|e| SynthError::LmiSolver { detail: e.to_string() })?;
         solver.solve();
         Ok(SdpResult { z: solver.solution.x.clone(), status: solver.solution.status })
+    }
+}
+
+/// The strictness `t = z[t_var]` that the returned point certifies: `t + min(0, slack)`,
+/// with `slack` the smallest cone eigenvalue of the SDP at `z` ([`Sdp::min_slack`]); `−∞`
+/// if the point is not finite.
+fn verified(sdp: &Sdp, res: &SdpResult, t_var: usize) -> f64 {
+    let slack = sdp.min_slack(&res.z);
+    match res.z.get(t_var) {
+        Some(&t) if slack.is_finite() && t.is_finite() => t + slack.min(0.0),
+        _ => f64::NEG_INFINITY,
     }
 }
 
@@ -402,12 +469,31 @@ pub(crate) fn lmi_method(
             let mut q = vec![0.0; 2 * nsym + 1];
             q[2 * nsym] = 1.0;
             let res = sdp.solve(&q)?;
-            if !res.ok() {
-                return Err(SynthError::LmiSolver {
-                    detail: format!("γ minimisation: {:?}", res.status),
-                });
-            }
-            let gmin = res.z[2 * nsym].max(0.0);
+            // A stalled solve (`InsufficientProgress`, `NumericalError`) usually ends near the
+            // optimum: its γ is a starting point, verified by the strictness SDP of each
+            // controller attempt below (which raises γ while it is not certified).
+            let gz = res.z.get(2 * nsym).copied().filter(|g| g.is_finite() && *g >= 0.0);
+            let (gmin, lower) = match (res.ok(), gz) {
+                (true, Some(g)) => (g, g),
+                (false, Some(g)) if sdp.min_slack(&res.z) > -tol::LMI_SOLVER_SLACK * (1.0 + g) => {
+                    (g, g)
+                }
+                _ => {
+                    // The γ-minimisation failed outright: bisect γ on the verified strictness
+                    // SDP instead (slower, one SDP per test, but every verdict is checked).
+                    let test = |g: f64| -> Result<std::result::Result<(), Infeasibility>> {
+                        Ok(strictness_at(&lmis, g, bound)?.map(|_| ()))
+                    };
+                    let (lo, hi, (), steps) =
+                        crate::hinf::bisect(gamma_range, 0.0, rel_tol, max_iter, test).map_err(
+                            |e| SynthError::LmiSolver {
+                                detail: format!("γ minimisation: {:?}; bisection: {e}", res.status),
+                            },
+                        )?;
+                    history.extend(steps);
+                    (hi / (1.0 + rel_tol), lo)
+                }
+            };
             let (lo, hi) = gamma_range.unwrap_or((0.0, f64::INFINITY));
             if gmin > hi {
                 return Err(SynthError::InfeasibleAtUpperBound {
@@ -415,8 +501,13 @@ pub(crate) fn lmi_method(
                     reason: format!("the LMI optimum is γ = {gmin:e}"),
                 });
             }
-            history.push(GammaStep { gamma: gmin, infeasibility: None });
-            (gmin.max(lo), (gmin * (1.0 + rel_tol)).max(lo))
+            if history.is_empty() {
+                history.push(GammaStep { gamma: gmin, infeasibility: None });
+            }
+            // An optimum at (or numerically at) zero is not attained; the controller SDPs at a
+            // γ of 10⁻⁸ are singular, so the first attempt is at least the floor.
+            let floor = tol::LMI_GAMMA_FLOOR * bound / tol::LMI_BOUND;
+            (lower.max(lo), (gmin * (1.0 + rel_tol)).max(lo).max(floor))
         }
     };
     // Phase 2/3 at γ, raised while the controller SDPs fail.
@@ -497,6 +588,39 @@ pub(crate) fn lmi_method(
     Err(SynthError::InfeasibleAtUpperBound { gamma, reason: "iteration limit".into() })
 }
 
+/// The largest verified strictness `t*` of the three LMIs at `γ` (they hold with `⪯ −t*·I`)
+/// and the SDP point achieving it; `Ok(Err(..))` when no positive strictness is certified.
+fn strictness_at(
+    lmis: &GaLmis<'_>,
+    gamma: f64,
+    bound: f64,
+) -> Result<std::result::Result<(f64, SdpResult), Infeasibility>> {
+    let t = 2 * lmis.nsym();
+    let mut sdp = Sdp::new(t + 1);
+    lmis.build(&mut sdp, Some(gamma), Some(t), 0.0, bound);
+    sdp.add_nonnegative(&[(t, -1.0)], gamma); // t ≤ γ keeps the objective bounded
+    // t ≥ −γ keeps the feasible set bounded too: without it a far-infeasible start
+    // (t ≪ 0 makes every LMI hold) lets the interior-point iteration stall
+    // (`InsufficientProgress` at t ≈ −70 on plants with γ ≈ 0.3).
+    sdp.add_nonnegative(&[(t, 1.0)], gamma);
+    let mut q = vec![0.0; t + 1];
+    q[t] = -1.0;
+    let res = sdp.solve(&q)?;
+    // The strictness actually achieved by the returned point, whatever the status: the LMIs
+    // hold with −(t + min(0, slack))·I.
+    let tstar = verified(&sdp, &res, t);
+    if tstar <= 0.0 {
+        return Ok(Err(Infeasibility::Lmi {
+            detail: format!(
+                "{:?}, strictness {:e}",
+                res.status,
+                res.z.get(t).copied().unwrap_or(f64::NAN)
+            ),
+        }));
+    }
+    Ok(Ok((tstar, res)))
+}
+
 /// The most strictly feasible `(R, S)` at `γ` and the controller from them; `Ok(Err(..))`
 /// when the LMIs are infeasible at `γ`.
 #[allow(clippy::type_complexity)]
@@ -509,26 +633,15 @@ fn controller_at(
     let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
     let nsym = lmis.nsym();
     let t = 2 * nsym; // γ is fixed, so its slot holds the strictness t
-    let mut sdp = Sdp::new(t + 1);
-    lmis.build(&mut sdp, Some(gamma), Some(t), 0.0, bound);
-    sdp.add_nonnegative(&[(t, -1.0)], gamma); // t ≤ γ keeps the objective bounded
-    let mut q = vec![0.0; t + 1];
-    q[t] = -1.0;
-    let res = sdp.solve(&q)?;
-    if !res.ok() || res.z[t] <= 0.0 {
-        return Ok(Err(Infeasibility::Lmi {
-            detail: format!(
-                "{:?}, strictness {:e}",
-                res.status,
-                res.z.get(t).copied().unwrap_or(f64::NAN)
-            ),
-        }));
-    }
+    let (tstar, res) = match strictness_at(lmis, gamma, bound)? {
+        Ok(v) => v,
+        Err(why) => return Ok(Err(why)),
+    };
     // The most strictly feasible (R, S) tend to be huge; at half that strictness take the
     // smallest trace(R) + trace(S), which keeps X_cl (and the controller) well scaled.
-    let tstar = res.z[t];
+    let margin = tol::LMI_MARGIN_FRACTION * tstar;
     let mut sdp = Sdp::new(t + 1);
-    lmis.build(&mut sdp, Some(gamma), None, tol::LMI_MARGIN_FRACTION * tstar, bound);
+    lmis.build(&mut sdp, Some(gamma), None, margin, bound);
     let mut q = vec![0.0; t + 1];
     for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
         if i == j {
@@ -537,7 +650,8 @@ fn controller_at(
         }
     }
     let res2 = sdp.solve(&q)?;
-    let res = if res2.ok() { res2 } else { res };
+    // Kept if its point satisfies the LMIs with at least part of the margin.
+    let res = if sdp.min_slack(&res2.z) > -margin * tol::LMI_MARGIN_FRACTION { res2 } else { res };
     let r = sym_from(&res.z, n, 0);
     let s = sym_from(&res.z, n, nsym);
     // X_cl = [[S, N], [N, N]], N = S − R⁻¹.
@@ -643,11 +757,12 @@ fn controller_at(
     nterms.push((sv, Mat::<f64>::identity(rows + cols, rows + cols)));
     sdp.add_lmi(Mat::<f64>::zeros(rows + cols, rows + cols).as_ref(), &nterms);
     sdp.add_nonnegative(&[(tv, -1.0)], gamma);
+    sdp.add_nonnegative(&[(tv, 1.0)], gamma); // t ≥ −γ: bounded feasible set, as above
     let mut q = vec![0.0; nth + 2];
     q[tv] = -1.0;
     q[sv] = tol::LMI_CONTROLLER_REG / bound;
     let res = sdp.solve(&q)?;
-    if !res.ok() || res.z[tv] <= 0.0 {
+    if verified(&sdp, &res, tv) <= 0.0 {
         return Ok(Err(Infeasibility::Lmi { detail: format!("controller LMI: {:?}", res.status) }));
     }
     let th = Mat::from_fn(rows, cols, |i, j| res.z[j * rows + i]);

@@ -188,3 +188,32 @@ pub const MUSYN_GAMMA_CHECK: f64 = 1e-3;
 /// central controller a little above the optimum is far better conditioned, and 1 % of γ
 /// is what MATLAB's default `hinfsyn` tolerance leaves anyway.
 pub const MUSYN_SUBOPTIMAL_GAMMA: f64 = 1e-2;
+
+/// `musyn` restarts its D-step from the best iteration's scalings when an iteration's peak
+/// μ exceeds the best so far by more than this fraction (see [`MUSYN_DAMPING`]). Late D-K
+/// iterations move the peak by a few tenths of a per cent either way (the distillation
+/// example: 0.9994, 0.9984, 0.9952, 0.9999); 1 % above the best is a step that went wrong,
+/// not that noise (the robot joint of dkit issue #8: 0.953 then 1.006 and 1.387).
+pub const MUSYN_RESTART_MARGIN: f64 = 1e-2;
+
+/// Damping α of a restarted D-step: the data fitted are
+/// `D = D_best^(1−α) · D_data^α` frequency by frequency (geometric, i.e. linear in
+/// ln|dᵢ|), with D_best the optimal scalings of the best iteration's μ sweep and D_data the
+/// current ones. The first restart uses α = `MUSYN_DAMPING` (half-way on the log scale),
+/// each further consecutive one multiplies α by it again; an improvement resets α to 1.
+pub const MUSYN_DAMPING: f64 = 0.5;
+
+/// Smallest damping α of a restarted D-step (see [`MUSYN_DAMPING`]): a K-step that fails
+/// with α already at this floor (D within 1/8 of the way from the best iteration's
+/// scalings, on the log scale) ends the iteration with `MusynStop::KStepFailed`.
+pub const MUSYN_DAMPING_MIN: f64 = 0.125;
+
+/// `musyn`'s D-step normalises the scalings by the performance block's (the last block's
+/// D = 1, as μ-Tools and MATLAB's `dksyn` do) unless normalising by another block fits the
+/// ratios dᵢ/dⱼ better by more than this factor: that reference's ratio error must be below
+/// `MUSYN_REFERENCE_PREFERENCE` times the performance block's. Dynamic scalings on the
+/// performance channels add states that only the exogenous signals reach; next to a
+/// weight's slow pole they make the scaled plant's assumption checks fail (the
+/// distillation example, dkit issue #8). A factor 2 keeps the better-fitting reference
+/// where it clearly is better (the robot joint's iterations used the Δ_m block).
+pub const MUSYN_REFERENCE_PREFERENCE: f64 = 0.5;

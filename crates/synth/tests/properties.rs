@@ -107,3 +107,34 @@ proptest! {
         prop_assert!(hinf_of_h2 >= hi.gamma_lower * (1.0 - 1e-9) - 1e-4, "{} < {}", hinf_of_h2, hi.gamma_lower);
     }
 }
+
+proptest! {
+    // The LMI method solves three SDPs per γ test: few cases, small plants.
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// Where both apply (regular `D12`, `D21`, no imaginary-axis zeros), the Riccati and the
+    /// LMI method agree on the optimal γ within the LMI tolerances, the LMI controller never
+    /// beats the Riccati lower bound, and it meets its own γ.
+    #[test]
+    fn riccati_and_lmi_methods_agree(s in seed(), n in 1usize..=3) {
+        let mut r = rng(s);
+        let a = testkit::strategies::random_stable(&mut r, n);
+        let b = random_mat(&mut r, n, 3);
+        let c = random_mat(&mut r, 3, n);
+        let mut d = random_mat(&mut r, 3, 3) * 0.2;
+        d[(1, 2)] += 1.0; // D12 = [·; 1 + ·]
+        d[(2, 1)] += 1.0; // D21 = [· 1 + ·]
+        d[(2, 2)] = 0.0;
+        let p = Ss::new(a, b, c, d).unwrap();
+        let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
+        let ric = hinfsyn(&prob, &HinfOptions::default()).unwrap();
+        let lmi = hinfsyn(&prob, &HinfOptions { method: synth::HinfMethod::Lmi, ..HinfOptions::default() })
+            .map_err(|e| TestCaseError::fail(format!("LMI: {e} (Riccati γ = {})", ric.gamma)))?;
+        prop_assert!(lmi.gamma >= ric.gamma_lower * (1.0 - 1e-3), "LMI γ {} below the optimum {}", lmi.gamma, ric.gamma_lower);
+        prop_assert!((lmi.gamma - ric.gamma).abs() <= 2e-2 * ric.gamma, "LMI {} vs Riccati {}", lmi.gamma, ric.gamma);
+        let cl = lft_lower(&p, &lmi.controller, 1, 1).unwrap();
+        prop_assert!(is_stable(&cl).unwrap());
+        let h = hinfnorm(&cl, 1e-9).unwrap().norm;
+        prop_assert!(h <= lmi.gamma * (1.0 + 1e-5), "‖F_l‖∞ = {} > γ = {}", h, lmi.gamma);
+    }
+}

@@ -169,3 +169,154 @@ fn robot_joint1_mixed_sensitivity() {
     let hw1 = statespace::freq::evalfr(&w1, s).unwrap()[(0, 0)];
     assert!((hcl[(0, 0)] - hw1 * so).norm() < 1e-8 * (1.0 + (hw1 * so).norm()));
 }
+
+/// The benchmark plant of `bench/peers.py` (`hinfsyn n=…`), generated with our seeded RNG:
+/// `A` random with entries of variance `1/n` (about half its eigenvalues unstable), four
+/// exogenous inputs, two controls, `C1 = [C; 0]` with two random rows, two measurements,
+/// `D12 = [0; I]`, `D21 = [0 I]`, `D11 = D22 = 0`.
+fn benchmark_plant(seed: u64, n: usize) -> Ss {
+    use testkit::strategies::{random_mat, rng};
+    let mut r = rng(seed);
+    // Uniform [-1, 1) has variance 1/3.
+    let s = (3.0 / n as f64).sqrt();
+    let a = random_mat(&mut r, n, n) * s;
+    let b = random_mat(&mut r, n, 6) * 3f64.sqrt();
+    let c1 = random_mat(&mut r, 2, n) * 3f64.sqrt();
+    let c2 = random_mat(&mut r, 2, n) * 3f64.sqrt();
+    let c = Mat::from_fn(6, n, |i, j| match i {
+        0 | 1 => c1[(i, j)],
+        2 | 3 => 0.0,
+        _ => c2[(i - 4, j)],
+    });
+    let mut d = Mat::<f64>::zeros(6, 6);
+    d[(2, 4)] = 1.0;
+    d[(3, 5)] = 1.0;
+    d[(4, 2)] = 1.0;
+    d[(5, 3)] = 1.0;
+    Ss::new(a, b, c, d).unwrap()
+}
+
+/// Checks a solution of a benchmark plant: stable closed loop, `‖F_l(P, K)‖∞ ≤ γ(1 + tol)` by
+/// our own norm, and `γ` above the lower bound of the bracket.
+fn check_benchmark(name: &str, p: &Ss, sol: &synth::HinfSolution) {
+    let cl = lft_lower(p, &sol.controller, 2, 2).unwrap();
+    assert!(is_stable(&cl).unwrap(), "{name}: closed loop unstable (γ = {:e})", sol.gamma);
+    let h = hinfnorm(&cl, 1e-8).unwrap();
+    assert!(
+        h.norm <= sol.gamma * (1.0 + NORM_SLACK),
+        "{name}: ‖F_l(P,K)‖∞ = {:e} > γ = {:e}",
+        h.norm,
+        sol.gamma
+    );
+    assert!(sol.gamma_lower <= sol.gamma);
+    assert!(sol.gamma - sol.gamma_lower <= 1.1e-3 * sol.gamma, "{name}: bracket too wide");
+}
+
+/// `√ρ(X₂Y₂)` for a benchmark plant, a lower bound of `γ_opt` (the H∞ solutions dominate the
+/// H2 ones, `X∞ ⪰ X₂`, `Y∞ ⪰ Y₂`, and `ρ(X∞Y∞) < γ²`).
+fn h2_lower_bound(p: &Ss) -> f64 {
+    use riccati::{CareOptions, CareProblem, care};
+    let (a, b, c) = (p.a(), p.b(), p.c());
+    let (b1, b2, c1, c2) = (b.subcols(0, 4), b.subcols(4, 2), c.subrows(0, 2), c.subrows(4, 2));
+    let i2 = Mat::<f64>::identity(2, 2);
+    let q = c1.transpose() * c1;
+    let x = care(
+        &CareProblem { a, b: b2, q: q.as_ref(), r: i2.as_ref(), s: None },
+        &CareOptions::default(),
+    )
+    .unwrap();
+    let w = b1 * b1.transpose();
+    let (at, c2t) = (a.transpose().to_owned(), c2.transpose().to_owned());
+    let y = care(
+        &CareProblem { a: at.as_ref(), b: c2t.as_ref(), q: w.as_ref(), r: i2.as_ref(), s: None },
+        &CareOptions::default(),
+    )
+    .unwrap();
+    let xy = &x.x * &y.x;
+    xy.eigenvalues().unwrap().iter().fold(0.0f64, |m, l| m.max(l.norm())).sqrt()
+}
+
+/// Regression (issue #4, session 1: "infeasible up to γ = 1e16" at n = 50). On the
+/// benchmark's random unstable plants (two controls and two measurements for ~n/2 unstable
+/// modes) the H∞ Riccati solutions are large, ‖X∞‖ ~ 10⁵ at n = 20 and ~ 10¹¹ at n = 50, and
+/// the unrefined Schur solutions were not stabilizing. With the factored Newton correction of
+/// `riccati::care_hamiltonian`:
+/// * n = 20: hinfsyn succeeds (stable loop, ‖F_l‖∞ ≤ γ).
+/// * n = 50: the bisection brackets γ_opt ≈ 10¹¹ (above the H2 bound √ρ(X₂Y₂)), but the
+///   central controller's gains (~10⁶) make the computed closed loop unstable at every γ up to
+///   100·γ_opt — the rounded controller cannot be certified in double precision — and hinfsyn
+///   says so with `ClosedLoopUnstable` instead of returning an unstable loop as `Ok`. If a
+///   better-conditioned controller realization makes it succeed, the `Ok` branch checks it.
+#[test]
+fn benchmark_random_plants_n20_n50() {
+    let p = benchmark_plant(20, 20);
+    let sol = hinfsyn(&HinfProblem { plant: &p, nmeas: 2, ncon: 2 }, &HinfOptions::default())
+        .unwrap_or_else(|e| panic!("n = 20: {e}"));
+    check_benchmark("n = 20", &p, &sol);
+    assert!(sol.gamma >= h2_lower_bound(&p) * (1.0 - 1e-9), "n = 20: γ below the H2 bound");
+
+    let p = benchmark_plant(50, 50);
+    let bound = h2_lower_bound(&p);
+    assert!(bound > 1e9, "n = 50: H2 bound {bound:e}");
+    match hinfsyn(&HinfProblem { plant: &p, nmeas: 2, ncon: 2 }, &HinfOptions::default()) {
+        Ok(sol) => {
+            check_benchmark("n = 50", &p, &sol);
+            assert!(sol.gamma >= bound * (1.0 - 1e-9));
+        }
+        Err(synth::SynthError::ClosedLoopUnstable { gamma, gamma_lower, .. }) => {
+            assert!(gamma_lower >= bound * (1.0 - 1e-6), "γ_lower {gamma_lower:e} < {bound:e}");
+            assert!(gamma <= 1.1 * gamma_lower, "bracket [{gamma_lower:e}, {gamma:e}]");
+            assert!(gamma <= 1e3 * bound, "γ = {gamma:e} far above the H2 bound {bound:e}");
+        }
+        Err(e) => panic!("n = 50: {e}"),
+    }
+}
+
+/// Reference cases on which the LMI method does not find a controller yet, or too slowly for
+/// a test (issue #4, not solved):
+/// * `pycontrol_test_first_order` (γ_opt = 0): the controller SDP is singular at small γ
+///   (`NumericalError` at γ ≈ 7·10⁻⁶).
+/// * `skogestad_ex2_11…` (weight poles at −10⁻⁴): the γ-minimisation ends at γ ≈ 4.9·10³
+///   (optimum 2.21); the bound `R, S ⪯ LMI_BOUND·s·I` cuts the huge LMI solutions off.
+/// * `augw_W1_W2_W3_unstable_plant`: the controller SDP ends `AlmostSolved` without a
+///   verified positive strictness.
+/// * `random_plant_n20…`: the γ-minimisation stalls (`NumericalError`); the verified
+///   bisection fallback then succeeds (γ = 32.05 vs 31.85, stable, ‖F_l‖∞ = 31.97 ≤ γ) but
+///   takes ~250 s in the test profile.
+///
+/// The SOURCE notes of `hinfsyn.json` report the same trouble for a cvxpy + clarabel LMI peer.
+const LMI_KNOWN_FAILURES: [&str; 4] = [
+    "pycontrol_test_first_order",
+    "skogestad_ex2_11_design2_augw_W1sq_W2",
+    "augw_W1_W2_W3_unstable_plant",
+    "random_plant_n20_m13_p13",
+];
+
+/// The LMI method (Gahinet–Apkarian, clarabel) on the reference cases outside
+/// [`LMI_KNOWN_FAILURES`]: γ within 4 % of the optimum (the variable bounds and the margin
+/// fraction of the controller reconstruction cost a few per cent), never below it, stable
+/// loop, ‖F_l‖∞ ≤ γ by our own norm.
+#[test]
+fn lmi_method_on_reference_cases() {
+    let data = load("hinfsyn.json");
+    let mut checked = 0;
+    for c in data["cases"].as_array().unwrap() {
+        let name = c["name"].as_str().unwrap();
+        if LMI_KNOWN_FAILURES.contains(&name) {
+            continue;
+        }
+        let gamma_opt = num(&c["gamma_opt"]);
+        let (p, nmeas, ncon) = plant_of(c);
+        let opts = HinfOptions { method: synth::HinfMethod::Lmi, ..HinfOptions::default() };
+        let sol = hinfsyn(&HinfProblem { plant: &p, nmeas, ncon }, &opts)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(sol.gamma <= gamma_opt * 1.04, "{name}: γ = {} vs {gamma_opt}", sol.gamma);
+        assert!(sol.gamma >= gamma_opt * (1.0 - 1e-6), "{name}: γ = {} below optimum", sol.gamma);
+        let cl = lft_lower(&p, &sol.controller, nmeas, ncon).unwrap();
+        assert!(is_stable(&cl).unwrap(), "{name}: closed loop unstable");
+        let h = hinfnorm(&cl, 1e-8).unwrap().norm;
+        assert!(h <= sol.gamma * (1.0 + NORM_SLACK), "{name}: ‖F_l‖∞ = {h} > γ = {}", sol.gamma);
+        checked += 1;
+    }
+    assert!(checked >= 2, "only {checked} cases checked");
+}
