@@ -20,15 +20,24 @@
 //!
 //! # Numerical aspects
 //! The reduction is backward stable, and Hessenberg LU with partial pivoting has growth at
-//! most `n` (Wilkinson). A pivot below `tol::SINGULAR · n · (‖H‖_F + |s|√n)` means `s` is a
-//! pole to working precision and is reported as [`SsError::PoleAt`].
+//! most `n` (Wilkinson). A pivot below `tol::SINGULAR · n · (‖H‖_F + |s|√n)` means that
+//! `sI − A` is nearly singular *relative to `‖A‖`*, which a slow stable pole next to fast ones
+//! (`−10⁻⁶` and `−10⁹`) makes it at `s = 0` without `s` being a pole. Such a point is a pole
+//! only when it passes the crate's per-pole boundary test against an actual eigenvalue `λ`
+//! of `A`: `|s − λ| ≤ tol::STABILITY · max(1, |λ|)` (the poles are computed once, on the
+//! first near-singular point); it is then reported as [`SsError::PoleAt`]. Otherwise the point
+//! is evaluated by a dense complex LU with partial pivoting on the original `(A, B, C, D)`
+//! (`dense_response`, `O(n³)`, rare), and only a non-finite value there is a pole.
 
+use crate::analysis::poles::eigenvalues;
 use crate::analysis::{poles, zeros};
 use crate::error::{Result, SsError};
 use crate::model::{Ss, Time};
 use crate::tol;
-use faer::{Mat, c64};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef, c64};
 use linalg::LinalgError;
+use std::sync::OnceLock;
 
 /// Frequency response samples `G(jω_k)` (or `G(e^{jω_k T})`).
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +47,8 @@ pub struct FreqResponse {
     /// `values[k]` is the p×m complex matrix at `omega[k]`.
     pub values: Vec<Mat<c64>>,
     /// Smallest relative pivot `|u_kk| / (‖H‖_F + |s|√n)` met over the grid (1 without states):
-    /// how close the grid came to a pole.
+    /// how close `sI − A` came to singularity relative to `‖A‖`. Points whose pivot was below
+    /// the threshold but which are not poles were evaluated by the dense fallback.
     pub min_relative_pivot: f64,
 }
 
@@ -56,6 +66,13 @@ pub struct HessenbergRealization {
     pub d: Mat<f64>,
     /// `‖H‖_F`, used by the singularity test.
     pub h_norm: f64,
+    /// The original `A`, `B`, `C` for the dense fallback at near-singular points.
+    a0: Mat<f64>,
+    b0: Mat<f64>,
+    c0: Mat<f64>,
+    /// The poles (eigenvalues of `A`), computed at the first near-singular point; `None` when
+    /// the eigenvalue computation failed (then only a non-finite dense value is a pole).
+    poles: OnceLock<Option<Vec<c64>>>,
 }
 
 /// One evaluation: the value and the smallest relative pivot of the Hessenberg LU.
@@ -81,17 +98,64 @@ impl HessenbergRealization {
             None => sys.c().to_owned(),
         };
         let h_norm = if n == 0 { 0.0 } else { h.norm_l2() };
-        Ok(HessenbergRealization { h, b, c, d: sys.d().to_owned(), h_norm })
+        Ok(HessenbergRealization {
+            h,
+            b,
+            c,
+            d: sys.d().to_owned(),
+            h_norm,
+            a0: sys.a().to_owned(),
+            b0: sys.b().to_owned(),
+            c0: sys.c().to_owned(),
+            poles: OnceLock::new(),
+        })
     }
 
     /// `G(s) = C̃ (sI − H)⁻¹ B̃ + D` at a complex point `s`, or `None` when `s` is a pole to
-    /// working precision. Uses this thread's reusable workspace (see [`WORKSPACE`]).
+    /// working precision. Uses this thread's reusable workspace (see [`WORKSPACE`]); at a
+    /// near-singular point that is not a pole, the dense fallback (see the module docs).
     fn eval(&self, s: c64) -> Option<Eval> {
-        WORKSPACE.with(|w| match w.try_borrow_mut() {
+        let fast = WORKSPACE.with(|w| match w.try_borrow_mut() {
             Ok(mut buf) => self.eval_in(s, &mut buf),
             // Only reachable through re-entrancy, which `eval_in` never does; stay correct anyway.
             Err(_) => self.eval_in(s, &mut Vec::new()),
-        })
+        });
+        match fast {
+            Ok(e) => Some(e),
+            Err(rel_pivot) => self.eval_near_singular(s, rel_pivot),
+        }
+    }
+
+    /// The point `s` where the Hessenberg LU met a pivot below the singularity threshold
+    /// (relative pivot `rel_pivot`): `None` if `s` is within the per-pole boundary test of a
+    /// pole, else the dense complex LU value (`None` if that is not finite).
+    fn eval_near_singular(&self, s: c64, rel_pivot: f64) -> Option<Eval> {
+        if self.is_near_pole(s) {
+            return None;
+        }
+        let value = dense_response_parts(
+            self.a0.as_ref(),
+            self.b0.as_ref(),
+            self.c0.as_ref(),
+            self.d.as_ref(),
+            s,
+        );
+        let finite = (0..value.ncols()).all(|j| {
+            (0..value.nrows()).all(|i| value[(i, j)].re.is_finite() && value[(i, j)].im.is_finite())
+        });
+        finite.then_some(Eval { value, rel_pivot })
+    }
+
+    /// `true` when `|s − λ| ≤ tol::STABILITY · max(1, |λ|)` for a pole `λ` (the per-pole
+    /// boundary test of [`crate::analysis::poles::is_pole_on_boundary`], centred at `s`).
+    fn is_near_pole(&self, s: c64) -> bool {
+        let poles = self
+            .poles
+            .get_or_init(|| eigenvalues(self.a0.as_ref(), "eigenvalues of A (pole test)").ok());
+        match poles {
+            Some(p) => p.iter().any(|&l| (s - l).norm() <= tol::STABILITY * l.norm().max(1.0)),
+            None => false,
+        }
     }
 
     /// The kernel of [`Self::eval`] on the workspace `buf` (grown as needed, never shrunk).
@@ -102,15 +166,17 @@ impl HessenbergRealization {
     /// `k+1` is then a swap and an axpy of two contiguous row segments, and the back
     /// substitution `U X = Y` runs dot products along contiguous rows of `U`: every inner loop
     /// is unit-stride, whereas the same row operations on a column-major matrix stride by `n`.
-    fn eval_in(&self, s: c64, buf: &mut Vec<c64>) -> Option<Eval> {
+    /// Returns `Err(relative pivot)` when a pivot is below the singularity threshold.
+    fn eval_in(&self, s: c64, buf: &mut Vec<c64>) -> std::result::Result<Eval, f64> {
         let n = self.h.nrows();
         let (p, m) = (self.d.nrows(), self.d.ncols());
         let mut value = Mat::<c64>::from_fn(p, m, |i, j| c64::new(self.d[(i, j)], 0.0));
         if n == 0 {
-            return Some(Eval { value, rel_pivot: 1.0 });
+            return Ok(Eval { value, rel_pivot: 1.0 });
         }
         let scale = self.h_norm + s.norm() * (n as f64).sqrt();
         let tiny = tol::SINGULAR * n as f64 * scale.max(1.0);
+        let rel = |piv: f64| piv / scale.max(f64::MIN_POSITIVE);
         let zero = c64::new(0.0, 0.0);
         let ld = n + m;
         let need = n * ld + n * m;
@@ -131,7 +197,7 @@ impl HessenbergRealization {
             }
             let piv = rk[0];
             if piv.norm() <= tiny {
-                return None;
+                return Err(rel(piv.norm()));
             }
             let l = rk1[0] / piv;
             rk1[0] = zero;
@@ -142,7 +208,7 @@ impl HessenbergRealization {
             min_piv = min_piv.min(w[k * ld + k].norm());
         }
         if min_piv <= tiny {
-            return None;
+            return Err(rel(min_piv));
         }
 
         // Back substitution U X = Y, Y = the last m columns of W, by rows of U.
@@ -164,7 +230,7 @@ impl HessenbergRealization {
                 }
             }
         }
-        Some(Eval { value, rel_pivot: min_piv / scale.max(f64::MIN_POSITIVE) })
+        Ok(Eval { value, rel_pivot: rel(min_piv) })
     }
 
     /// Writes `W = [sI − H | B̃]` row-major into `w` (row stride `ld = n + m`). Only entries
@@ -197,10 +263,42 @@ impl HessenbergRealization {
     /// `G(s)` at a complex point.
     ///
     /// # Errors
-    /// [`SsError::PoleAt`] when `s` is a pole to working precision.
+    /// [`SsError::PoleAt`] when `s` is a pole to working precision: the Hessenberg LU is
+    /// near-singular and `|s − λ| ≤ tol::STABILITY · max(1, |λ|)` for a pole `λ`, or the dense
+    /// fallback is not finite (see the module docs).
     pub fn evaluate(&self, s: c64) -> Result<Mat<c64>> {
         self.eval(s).map(|e| e.value).ok_or_else(|| SsError::PoleAt { point: format!("s = {s}") })
     }
+}
+
+/// `G(s) = C(sI − A)⁻¹B + D` by a dense complex LU with partial pivoting (`O(n³)` per point).
+/// The fallback where the Hessenberg LU of [`HessenbergRealization`] is near-singular at a
+/// point that is not a pole, and the independent reference of the unit tests; entries are
+/// non-finite when `sI − A` is exactly singular. (The fallback itself calls
+/// `dense_response_parts` on the matrices kept by the realization.)
+#[cfg(test)]
+pub(crate) fn dense_response(sys: &Ss, s: c64) -> Mat<c64> {
+    dense_response_parts(sys.a(), sys.b(), sys.c(), sys.d(), s)
+}
+
+/// `dense_response` on the matrices `(A, B, C, D)` (consistent sizes).
+fn dense_response_parts(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    s: c64,
+) -> Mat<c64> {
+    let n = a.nrows();
+    let cplx = |m: MatRef<'_, f64>| {
+        Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+    };
+    let mut si_a = Mat::<c64>::from_fn(n, n, |i, j| c64::new(-a[(i, j)], 0.0));
+    for i in 0..n {
+        si_a[(i, i)] += s;
+    }
+    let x = si_a.partial_piv_lu().solve(cplx(b));
+    cplx(c) * x + cplx(d)
 }
 
 /// Householder reduction `A = Q H Qᵀ` via faer; `Q` is `None` when it is the identity (n ≤ 2).
@@ -456,22 +554,12 @@ pub fn frequency_grid(sys: &Ss, points_per_decade: usize) -> Result<Vec<f64>> {
 mod tests {
     use super::*;
     use faer::mat;
-    use faer::prelude::Solve;
     use proptest::prelude::*;
     use testkit::strategies::{random_mat, rng};
 
     /// Dense reference: C (sI − A)⁻¹ B + D with a complex LU.
     fn dense(sys: &Ss, s: c64) -> Mat<c64> {
-        let n = sys.nstates();
-        let cx = |m: faer::MatRef<'_, f64>| {
-            Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
-        };
-        let mut si_a = -cx(sys.a());
-        for i in 0..n {
-            si_a[(i, i)] += s;
-        }
-        let x = si_a.partial_piv_lu().solve(cx(sys.b()));
-        cx(sys.c()) * x + cx(sys.d())
+        dense_response(sys, s)
     }
 
     fn max_diff(a: &Mat<c64>, b: &Mat<c64>) -> f64 {

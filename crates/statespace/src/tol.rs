@@ -11,11 +11,21 @@ pub const SAMPLE_TIME_MATCH: f64 = 1e-9;
 
 // ---- analysis, frequency and time responses (analysis/, freq.rs, time/) ----
 
-/// Stability margin, relative to `max(1, ‖A‖_F)`: a continuous pole counts as stable only when
-/// `Re λ < −STABILITY · max(1, ‖A‖_F)`, a discrete one when `|λ| < 1 − STABILITY · max(1, ‖A‖_F)`.
-/// `100·ε` is a few times the backward error of the QR algorithm, so a pole that rounding
-/// alone could push onto the boundary is reported as not stable (marginal).
-pub const STABILITY: f64 = 100.0 * EPS;
+/// The stability-boundary test of the whole crate, applied to each pole `λ` relative to its own
+/// size: `λ` is on the boundary when `|d(λ)| ≤ STABILITY`, stable when `d(λ) < −STABILITY`, with
+/// `d(λ) = Re λ / max(1, |λ|)` (continuous) or `(|λ| − 1) / max(1, |λ|)` (discrete)
+/// (`analysis::poles::boundary_distance`). Used by `is_stable`, `stability_margin`, the PBH
+/// stabilizability/detectability tests, `h2norm`, `hinfnorm` (infinite norm) and the pole test
+/// of the frequency response.
+///
+/// Reason: the QR algorithm computes an eigenvalue with an error of about `ε·κ(λ)·‖A‖`, where
+/// for the well-separated poles of balanced or graded models `κ(λ)·‖A‖` is of the order of `|λ|`
+/// (Bruinsma & Steinbuch and SLICOT `AB13DD` likewise test the poles relative to their own
+/// size); 1000·ε allows condition numbers up to 10³ beyond that. A test relative to `‖A‖`
+/// instead declares a slow stable pole such as the `−10⁻⁶` of the weight
+/// `0.5(10s + 1)/(10s + 10⁻⁵)` marginal as soon as `‖A‖ ≳ 10⁷`, turning a finite norm into ∞.
+/// The floor `1` treats poles within `STABILITY` of `s = 0` (`z = 1`) as exact integrators.
+pub const STABILITY: f64 = 1000.0 * EPS;
 
 /// Rank decisions of the transmission-zero reduction (Emami-Naeini & Van Dooren): a singular
 /// value counts as zero when `σ ≤ ZEROS_RANK · max(n+p, n+m) · ‖[A B; C D]‖_F`. This is the
@@ -124,17 +134,9 @@ pub const HINF_REL_TOL: f64 = 1e-10;
 /// of lightly damped modes (`|Re λ| ≈ ζω`) are outside the band unless `ζω < √ε‖H‖`.
 pub const HINF_IMAG_AXIS: f64 = 1.490_116_119_384_765_6e-8;
 
-/// Stability-boundary test of `hinfnorm`: a pole `λ` is on the imaginary axis when
-/// `|Re λ| ≤ HINF_POLE_AXIS · max(1, |λ|)` (on the unit circle when
-/// `||λ| − 1| ≤ HINF_POLE_AXIS · max(1, |λ|)`), and the norm is then infinite.
-/// Reason: the QR algorithm computes an eigenvalue with an error of about `ε·κ(λ)·‖A‖`, where
-/// for the well-separated poles of balanced models `κ(λ)·‖A‖` is of the order of `|λ|` (Bruinsma
-/// & Steinbuch and SLICOT `AB13DD` likewise test the poles relative to their own size); 1000·ε
-/// allows condition numbers up to 10³ beyond that. A test relative to `‖A‖` instead
-/// (like [`STABILITY`]) declares a slow stable pole such as the `−10⁻⁶` of the weight
-/// `0.5(10s + 1)/(10s + 10⁻⁵)` "on the axis" as soon as `‖A‖ ≳ 10⁷`, turning a finite norm into ∞.
-/// The floor `1` treats poles within `HINF_POLE_AXIS` of `s = 0` (`z = 1`) as exact integrators.
-pub const HINF_POLE_AXIS: f64 = 1000.0 * EPS;
+/// Stability-boundary test of `hinfnorm`: the same constant as [`STABILITY`] (kept under this
+/// name for existing callers; new code should use [`STABILITY`]).
+pub const HINF_POLE_AXIS: f64 = STABILITY;
 
 /// Iteration limit of the Bruinsma–Steinbuch H∞ iteration (SLICOT `AB13DD` uses 30). The
 /// iteration converges quadratically, typically in 2–5 steps; the limit only guards against

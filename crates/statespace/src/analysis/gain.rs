@@ -6,12 +6,12 @@
 //! Method: one LU solve with partial pivoting (Golub & Van Loan §3.4) after an SVD check that
 //! `A` (resp. `I − A`) is nonsingular; its reciprocal 2-norm condition number is returned.
 
-use crate::analysis::poles::frob;
+use crate::analysis::poles::{frob, poles};
 use crate::error::{Result, SsError};
 use crate::model::{Ss, Time};
 use crate::tol;
-use faer::Mat;
 use faer::prelude::Solve;
+use faer::{Mat, c64};
 use linalg::LinalgError;
 
 /// DC gain with the conditioning of the solve.
@@ -27,7 +27,11 @@ pub struct DcGain {
 /// DC gain of the model with diagnostics.
 ///
 /// # Tolerances
-/// `A` (or `I − A`) is singular when `σ_min ≤ tol::SINGULAR · n · max(1, ‖·‖_F)`.
+/// `A` (or `I − A`) is nearly singular when `σ_min ≤ tol::SINGULAR · n · max(1, ‖·‖_F)`. That
+/// alone does not make `s = 0` (`z = 1`) a pole: a slow stable pole next to fast ones (`−10⁻⁶`
+/// beside `−10⁹`) does it too. The point is a pole only when some pole `λ` passes the crate's
+/// per-pole boundary test there, `|λ − s| ≤ tol::STABILITY · max(1, |λ|)`, or when `σ_min = 0`
+/// or the solve is not finite.
 ///
 /// # Errors
 /// [`SsError::PoleAt`] when the model has a pole at `s = 0` (continuous) or `z = 1` (discrete):
@@ -46,10 +50,24 @@ pub fn dc_gain(sys: &Ss) -> Result<DcGain> {
         .singular_values()
         .map_err(|_| LinalgError::NoConvergence { what: "SVD (dc gain)", iterations: 0 })?;
     let (smax, smin) = (sv[0], sv[n - 1]);
+    let pole_err = || SsError::PoleAt { point: point.to_string() };
     if smin <= tol::SINGULAR * n as f64 * frob(m.as_ref()).max(1.0) {
-        return Err(SsError::PoleAt { point: point.to_string() });
+        let at = match sys.time() {
+            Time::Continuous => c64::new(0.0, 0.0),
+            Time::Discrete { .. } => c64::new(1.0, 0.0),
+        };
+        let near = poles(sys)?.iter().any(|&l| {
+            let dist = (at - l).norm();
+            dist.is_nan() || dist <= tol::STABILITY * l.norm().max(1.0)
+        });
+        if near || smin == 0.0 {
+            return Err(pole_err());
+        }
     }
     let x = m.partial_piv_lu().solve(sys.b());
+    if !(0..x.ncols()).all(|j| (0..x.nrows()).all(|i| x[(i, j)].is_finite())) {
+        return Err(pole_err());
+    }
     let cx = sys.c() * &x;
     let gain = match sys.time() {
         Time::Continuous => sys.d() - &cx,

@@ -12,7 +12,7 @@
 //! `[B AB … Aⁿ⁻¹B]`, does not suffer from the growth of the powers of `A`. Stabilizability and
 //! detectability apply the same test only to the modes that are not stable.
 
-use crate::analysis::poles::{eigenvalues, frob};
+use crate::analysis::poles::{eigenvalues, frob, is_pole_stable};
 use crate::error::Result;
 use crate::model::{Ss, Time};
 use crate::tol;
@@ -88,14 +88,12 @@ fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, which: Modes) -> Result<PbhTest> 
     let (n, m) = (b.nrows(), b.ncols());
     let norm = (frob(a).powi(2) + frob(b).powi(2)).sqrt();
     let tol = tol::PBH_RANK * n as f64 * norm.max(1.0);
-    let stab_tol = tol::STABILITY * frob(a).max(1.0);
     let eigs = eigenvalues(a, "eigenvalues of A (PBH test)")?;
     let mut modes = Vec::new();
     for &l in eigs.iter().filter(|l| l.im >= 0.0) {
         let tested = match which {
             Modes::All => true,
-            Modes::Unstable(Time::Continuous) => l.re >= -stab_tol,
-            Modes::Unstable(Time::Discrete { .. }) => l.norm() >= 1.0 - stab_tol,
+            Modes::Unstable(time) => !is_pole_stable(time, l),
         };
         if !tested {
             continue;
@@ -141,8 +139,9 @@ pub fn observability(sys: &Ss) -> Result<PbhTest> {
     pbh(sys.a().transpose(), sys.c().transpose(), Modes::All)
 }
 
-/// PBH test restricted to the modes that are not stable (`Re λ ≥ −margin`, or `|λ| ≥ 1 − margin`
-/// in discrete time, with the margin of [`crate::analysis::stability_margin`]).
+/// PBH test restricted to the modes that are not stable by the per-pole boundary test of
+/// [`crate::analysis::poles::is_pole_stable`] (`Re λ ≥ −tol·max(1, |λ|)`, or
+/// `|λ| ≥ 1 − tol·max(1, |λ|)` in discrete time, `tol = tol::STABILITY`).
 ///
 /// # Errors
 /// As [`controllability`].

@@ -18,6 +18,13 @@
 //! nonnegative quantity by construction, so rounding can never produce the square root of a
 //! negative trace.
 //!
+//! Stability is decided pole by pole ([`crate::analysis::poles::is_pole_stable`], relative to
+//! each `|λ|`). The Gramian solvers of `riccati` check stability relative to `‖A‖₁`, which is
+//! stricter for a slow pole next to fast ones (`−10⁻⁶` beside `−10⁹`): when they refuse a model
+//! that is stable by the per-pole test, the Gramian is computed by the Bartels–Stewart method
+//! instead ([`riccati::lyap`], [`riccati::dlyap`]; no stability check, `O(n³)` as well) and
+//! `‖G‖₂² = tr(C W_c Cᵀ)` (or `tr(Bᵀ W_o B)`), clamped at zero.
+//!
 //! References: K. Zhou, J. C. Doyle and K. Glover, *Robust and Optimal Control*, Prentice
 //! Hall, 1996, Lemma 4.4; S. J. Hammarling, "Numerical solution of the stable, non-negative
 //! definite Lyapunov equation", *IMA J. Numer. Anal.* 2:303–323, 1982 (SLICOT `AB13BD`).
@@ -33,8 +40,9 @@ pub struct H2Norm {
     /// `‖G‖₂` (`f64::INFINITY` for an unstable model, or a continuous one with `D ≠ 0`).
     pub norm: f64,
     /// Relative residual of the Lyapunov equation solved for the Gramian factor (see
-    /// [`riccati::LyapunovFactor::residual`]); `0.0` when no equation was solved (no states,
-    /// no inputs or outputs, or an infinite norm).
+    /// [`riccati::LyapunovFactor::residual`]), or for the Gramian itself in the Bartels–Stewart
+    /// fallback ([`riccati::LyapunovSolution::residual`]); `0.0` when no equation was solved
+    /// (no states, no inputs or outputs, or an infinite norm).
     pub residual: f64,
 }
 
@@ -47,7 +55,9 @@ pub struct H2Norm {
 /// # Errors
 /// * [`SsError::Riccati`] if the Lyapunov solver fails for a reason other than instability.
 ///
-/// An unstable model (see [`crate::analysis::stability_margin`]), and a continuous model with
+/// A model that is not stable by the per-pole test of [`crate::analysis::stability_margin`]
+/// (a pole with `Re λ ≥ −tol·max(1, |λ|)`, or `|λ| ≥ 1 − tol·max(1, |λ|)`,
+/// `tol = tol::STABILITY`), and a continuous model with
 /// any nonzero entry in `D` (the integral of `‖D‖_F²` diverges), are *not* errors: they return
 /// `norm = f64::INFINITY`.
 ///
@@ -97,16 +107,42 @@ pub fn h2norm(sys: &Ss) -> Result<H2Norm> {
     };
     let factor = match factor {
         Ok(f) => f,
-        // The Gramian solver's stability test is a little stricter than ours: a pole that
-        // close to the boundary makes the norm infinite to working precision.
-        Err(RiccatiError::Unstable { .. }) => {
-            return Ok(H2Norm { norm: f64::INFINITY, residual: 0.0 });
-        }
+        // The Gramian solver tests stability relative to ‖A‖₁, ours relative to each pole:
+        // a slow stable pole next to fast ones passes ours only. Its Gramian exists; solve for
+        // it without the factor (Bartels–Stewart has no stability check).
+        Err(RiccatiError::Unstable { .. }) => return unfactored(sys, m <= p, d2),
         Err(e) => return Err(SsError::from(e)),
     };
     let weighted = if m <= p { c * &factor.u } else { factor.u.transpose() * b };
     let w = weighted.norm_l2();
     Ok(H2Norm { norm: (w * w + d2).sqrt(), residual: factor.residual })
+}
+
+/// `‖G‖₂` from the Gramian itself (Bartels–Stewart, [`riccati::lyap`] / [`riccati::dlyap`]):
+/// `tr(C W_c Cᵀ)` when `controllability`, else `tr(Bᵀ W_o B)`, plus `d2 = ‖D‖_F²` (discrete).
+/// For a model that is stable by the per-pole test but refused by the factored solver.
+fn unfactored(sys: &Ss, controllability: bool, d2: f64) -> Result<H2Norm> {
+    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    let (aa, f) = if controllability {
+        (a.to_owned(), b.to_owned())
+    } else {
+        (a.transpose().to_owned(), c.transpose().to_owned())
+    };
+    let q = &f * f.transpose();
+    let sol = match sys.time() {
+        Time::Continuous => riccati::lyap(aa.as_ref(), q.as_ref())?,
+        Time::Discrete { .. } => riccati::dlyap(aa.as_ref(), q.as_ref())?,
+    };
+    // tr(G W Gᵀ) = Σᵢₖ (GW)ᵢₖ Gᵢₖ with G = C (controllability form) or Bᵀ (observability).
+    let g = if controllability { c.to_owned() } else { b.transpose().to_owned() };
+    let gw = &g * &sol.x;
+    let mut trace = 0.0;
+    for i in 0..g.nrows() {
+        for k in 0..g.ncols() {
+            trace += gw[(i, k)] * g[(i, k)];
+        }
+    }
+    Ok(H2Norm { norm: (trace.max(0.0) + d2).sqrt(), residual: sol.residual })
 }
 
 #[cfg(test)]

@@ -56,7 +56,7 @@
 //! band unless the mode is itself within rounding of the axis (which the stability test reports
 //! as an infinite norm).
 
-use crate::analysis::poles::poles;
+use crate::analysis::poles::{boundary_pole, poles};
 use crate::error::{Result, SsError};
 use crate::freq::HessenbergRealization;
 use crate::model::{Ss, Time};
@@ -99,8 +99,9 @@ pub struct HinfNorm {
 /// # Tolerances
 /// Imaginary eigenvalues of `H(γ)`: `|Re λ| ≤ HINF_IMAG_AXIS · ‖H‖_F` ([`tol::HINF_IMAG_AXIS`],
 /// `√ε`). Stability boundary: a pole is on the imaginary axis when
-/// `|Re λ| ≤ HINF_POLE_AXIS · max(1, |λ|)` (on the unit circle when
-/// `||λ| − 1| ≤ HINF_POLE_AXIS · max(1, |λ|)`), [`tol::HINF_POLE_AXIS`] `= 1000·ε`. The test is
+/// `|Re λ| ≤ STABILITY · max(1, |λ|)` (on the unit circle when
+/// `||λ| − 1| ≤ STABILITY · max(1, |λ|)`), [`tol::STABILITY`] `= 1000·ε`, the per-pole test of
+/// [`crate::analysis::poles::is_pole_on_boundary`] shared with `is_stable`. The test is
 /// relative to each pole, not to `‖A‖`: a slow stable pole (an integrator approximated by
 /// `−10⁻⁶`, next to fast modes) gives a finite, large norm, as in MATLAB's `hinfnorm`.
 ///
@@ -161,7 +162,7 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
                 if w.is_infinite() {
                     return Ok(sd);
                 }
-                sigma_at(&hr, sys, c64::new(0.0, w))
+                sigma_at(&hr, c64::new(0.0, w))
             };
             let problem = Hamiltonian::new(sys.a(), sys.b(), sys.c(), &d_svd);
             iterate(&problem, &poles, eval, rel_tol, |w| w)
@@ -176,7 +177,7 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
             // σ̄ on the original model at z = e^{jθ}, θ = 2·atan(ω_c) (θ = π at ω_c = ∞).
             let eval = |w: f64| -> Result<f64> {
                 let theta = 2.0 * w.atan();
-                sigma_at(&hr, sys, c64::new(theta.cos(), theta.sin()))
+                sigma_at(&hr, c64::new(theta.cos(), theta.sin()))
             };
             let problem = Hamiltonian::new(sc.a(), sc.b(), sc.c(), &dc_svd);
             iterate(&problem, &poles_c, eval, rel_tol, |w| 2.0 * w.atan() / ts)
@@ -201,46 +202,17 @@ fn infinite(peak_frequency: f64) -> HinfNorm {
     }
 }
 
-/// `None` when every pole is strictly inside the stability region; otherwise the peak frequency
-/// of the infinite norm: `NaN` when some pole is strictly outside, else the frequency of the
-/// boundary pole (`|Im λ|`, or `|arg λ|/T`) closest to the boundary.
-///
-/// Signed distance to the boundary, relative to `max(1, |λ|)`: `Re λ` (continuous) or
-/// `|λ| − 1` (discrete); within [`tol::HINF_POLE_AXIS`] of zero is on the boundary. Relative
-/// because the QR algorithm computes a well-conditioned eigenvalue with a relative error of a
-/// few `ε` whatever `‖A‖` is (a pole at `−10⁻⁶` next to a pole at `−10⁹` is computed to many
-/// digits), and the floor 1 treats poles within `HINF_POLE_AXIS` of the origin (`z = 1`) as
-/// exact integrators.
-fn boundary_pole(time: Time, poles: &[c64]) -> Option<f64> {
-    let mut closest: Option<(f64, f64)> = None; // (relative |distance|, frequency)
-    for l in poles {
-        let (dist, freq) = match time {
-            Time::Continuous => (l.re, l.im.abs()),
-            Time::Discrete { ts } => (l.norm() - 1.0, l.im.atan2(l.re).abs() / ts),
-        };
-        let rel = dist / l.norm().max(1.0);
-        // NaN poles (a failed eigenvalue) count as outside.
-        if rel.is_nan() || rel > tol::HINF_POLE_AXIS {
-            return Some(f64::NAN);
-        }
-        if rel.abs() <= tol::HINF_POLE_AXIS && closest.is_none_or(|(r, _)| rel.abs() < r) {
-            closest = Some((rel.abs(), freq));
-        }
-    }
-    closest.map(|(_, freq)| freq)
-}
-
-/// `σ̄(G(s))` for a model with no pole on the boundary. The Hessenberg LU declares `s` a pole
-/// when a pivot is below `SINGULAR·n·‖A‖`, which a slow stable pole next to fast ones can be;
-/// the point is then evaluated by a dense complex LU with partial pivoting instead (`O(n³)`,
-/// rare), and only a non-finite value there counts as `+∞`.
-fn sigma_at(hr: &HessenbergRealization, sys: &Ss, s: c64) -> Result<f64> {
+/// `σ̄(G(s))` for a model with no pole on the boundary. [`HessenbergRealization::evaluate`]
+/// already falls back to a dense complex LU where the Hessenberg pivot is tiny but `s` is not
+/// a pole (a slow stable pole next to fast ones); only an exact pole, or a non-finite value,
+/// counts as `+∞`.
+fn sigma_at(hr: &HessenbergRealization, s: c64) -> Result<f64> {
     match hr.evaluate(s) {
-        Ok(g) => sigma_max_complex(&g),
-        Err(SsError::PoleAt { .. }) => {
-            let v = sigma_max_complex(&super::dense_response(sys, s))?;
+        Ok(g) => {
+            let v = sigma_max_complex(&g)?;
             Ok(if v.is_finite() { v } else { f64::INFINITY })
         }
+        Err(SsError::PoleAt { .. }) => Ok(f64::INFINITY),
         Err(e) => Err(e),
     }
 }
