@@ -366,7 +366,7 @@ pub(crate) mod tests {
 
     /// `C(sI − A)⁻¹B + D` by a dense complex LU solve.
     pub(crate) fn freq(sys: &Ss, s: c64) -> Mat<c64> {
-        crate::norm::dense_response(sys, s)
+        crate::freq::dense_response(sys, s)
     }
 
     pub(crate) fn max_diff(x: &Mat<c64>, y: &Mat<c64>) -> f64 {

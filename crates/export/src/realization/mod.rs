@@ -232,13 +232,7 @@ pub fn realize(sys: &Ss, kind: Realization) -> Result<Realized> {
                 let bad = margin
                     .poles
                     .iter()
-                    .filter(|z| {
-                        if sys.time().is_discrete() {
-                            z.norm() >= 1.0 - margin.tol
-                        } else {
-                            z.re >= -margin.tol
-                        }
-                    })
+                    .filter(|z| !statespace::analysis::is_pole_stable(sys.time(), **z))
                     .count();
                 let why = format!(
                     "{bad} pole(s) of the {} controller are not stable (critical pole {}), so its Gramians do not exist: modal form used instead of balanced",

@@ -12,8 +12,3 @@ pub mod hinf_bruinsma_steinbuch;
 
 pub use h2::{H2Norm, h2norm};
 pub use hinf_bruinsma_steinbuch::{HinfNorm, hinfnorm};
-
-// The dense complex frequency response lives in `crate::freq`; re-exported for the
-// crate-internal callers that name it here (unit tests).
-#[cfg(test)]
-pub(crate) use crate::freq::dense_response;

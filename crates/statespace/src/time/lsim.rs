@@ -243,15 +243,17 @@ pub fn time_grid(sys: &Ss) -> Result<Vec<f64>> {
         })
         .filter(|z| z.re.is_finite())
         .collect();
-    let norm = crate::analysis::poles::frob(sys.a()).max(1.0);
-    let eps = tol::STABILITY * norm;
-    let slow = cont.iter().filter(|z| z.re < -eps).map(|z| -z.re).fold(f64::INFINITY, f64::min);
+    // The crate's one per-pole boundary test, applied to the continuous-time equivalents.
+    let stable = |z: &faer::c64| crate::analysis::is_pole_stable(Time::Continuous, *z);
+    let unstable =
+        |z: &faer::c64| crate::analysis::boundary_distance(Time::Continuous, *z) > tol::STABILITY;
+    let slow = cont.iter().filter(|z| stable(z)).map(|z| -z.re).fold(f64::INFINITY, f64::min);
     let mut tf = if slow.is_finite() {
         tol::SETTLE_DECAY_TIME_CONSTANTS / slow
     } else {
         AUTO_DEFAULT_FINAL_TIME
     };
-    let fastest_unstable = cont.iter().filter(|z| z.re > eps).map(|z| z.re).fold(0.0, f64::max);
+    let fastest_unstable = cont.iter().filter(|z| unstable(z)).map(|z| z.re).fold(0.0, f64::max);
     if fastest_unstable > 0.0 {
         tf = tf.min(AUTO_UNSTABLE_TIME_CONSTANTS / fastest_unstable);
     }
