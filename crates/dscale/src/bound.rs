@@ -14,6 +14,10 @@ pub enum UpperMethod {
     /// The mixed real/complex D, G LMI of Fan, Tits & Doyle ([`crate::upper_bound_lmi`] with
     /// real blocks).
     LmiDG,
+    /// D built from the fixed point of the power iteration of a lower bound (Packard & Doyle
+    /// 1993: at the fixed point β is a singular value of D M D⁻¹), certified by a Cholesky
+    /// test of `bound²·I − (DMD⁻¹)ᴴ(DMD⁻¹) ⪰ 0` rather than an SVD (crate `mu`'s sweeps).
+    PowerScaling,
 }
 
 /// Why an SDP of the LMI bound stopped without a usable answer (clarabel's status, mirrored so
@@ -48,7 +52,9 @@ pub enum SolverStatus {
 /// An upper bound on μ_Δ(M) together with the scalings that prove it.
 ///
 /// `bound` is recomputed from `d` (and `g`) by [`crate::certify`], so it is a guaranteed upper
-/// bound up to the rounding of one eigenvalue computation, whatever `status` says.
+/// bound up to the rounding of one eigenvalue computation, whatever `status` says
+/// ([`UpperMethod::PowerScaling`]: `bound` is a level at which a Cholesky factorisation
+/// proves σ̄(D M D⁻¹) ≤ bound, within a relative `1e-10`–`1e-4` of σ̄ itself).
 #[derive(Debug, Clone, PartialEq)]
 pub struct UpperBound {
     /// The bound β ≥ μ_Δ(M).

@@ -20,6 +20,7 @@
 use crate::error::DscaleError;
 use crate::hermitian;
 use crate::structure::{Block, BlockStructure};
+use crate::tol;
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef, c64};
 
@@ -271,6 +272,9 @@ impl GScalings {
 /// The upper bound certified by a pair (D, G):
 /// $$\beta = \sqrt{\max\bigl(0,\ \lambda_{\max}\bigl(D_r^{-1}(M^H D_l^2 M + j(\hat G M - M^H \hat G^H))D_r^{-1}\bigr)\bigr)}$$
 /// (with G = `None`, simply σ̄(D_l M D_r⁻¹)). This is the certificate of `tests/data/mu.json`.
+/// With G, λ_max is increased by the rounding allowance
+/// `tol::CERTIFY_ROUNDING·n·ε·(‖N‖²_F + 2‖G̃‖_F‖N‖_F)` (N = D_l M D_r⁻¹, G̃ = D_r⁻¹ĜD_l⁻¹), so
+/// that the bound stays valid when (D, G) are badly scaled.
 ///
 /// # Errors
 /// [`DscaleError::StructureMismatch`] when M does not fit the structure of `d`,
@@ -281,10 +285,20 @@ pub fn certify(
     d: &Scalings,
     g: Option<&GScalings>,
 ) -> Result<f64, DscaleError> {
+    certify_with_allowance(m, d, g).map(|(bound, _)| bound)
+}
+
+/// [`certify`] and the part of the bound due to the rounding allowance (`0` without G):
+/// `(β, β − √λ_max)`.
+pub(crate) fn certify_with_allowance(
+    m: MatRef<'_, c64>,
+    d: &Scalings,
+    g: Option<&GScalings>,
+) -> Result<(f64, f64), DscaleError> {
     d.structure.check_matrix(m.nrows(), m.ncols())?;
     hermitian::check_finite("M", m)?;
     let scaled = d.left() * m * d.right_inverse();
-    let Some(g) = g else { return hermitian::sigma_max(scaled.as_ref()) };
+    let Some(g) = g else { return hermitian::sigma_max(scaled.as_ref()).map(|b| (b, 0.0)) };
     if g.structure != d.structure {
         return Err(DscaleError::ScalingCount { got: g.blocks.len(), need: d.blocks.len() });
     }
@@ -301,7 +315,16 @@ pub fn certify(
         nn + j * (gn[(r, c)] - gn[(c, r)].conj())
     });
     let ev = hermitian::hermitian_eigenvalues(h.as_ref())?;
-    Ok(ev.last().copied().unwrap_or(0.0).max(0.0).sqrt())
+    // Rounding allowance: forming H and its eigenvalues are accurate to O(n ε (‖N‖² +
+    // 2‖G̃‖‖N‖)) absolutely, which is not small relative to β² when the optimal (D, G) are
+    // huge (mixed problems whose infimum is approached only as D, G → ∞): without it the
+    // "certified" bound fell 2e-6 below a certified lower bound on a rank-one case.
+    let nf = scaled.norm_l2();
+    let allowance =
+        tol::CERTIFY_ROUNDING * h.nrows() as f64 * tol::EPS * (nf * nf + 2.0 * gt.norm_l2() * nf);
+    let lmax = ev.last().copied().unwrap_or(0.0);
+    let bound = (lmax + allowance).max(0.0).sqrt();
+    Ok((bound, bound - lmax.max(0.0).sqrt()))
 }
 
 /// Order of the D block of a structure block.

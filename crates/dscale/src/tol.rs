@@ -169,6 +169,17 @@ pub const FIT_AXIS_ROOT: f64 = 1e-6;
 /// for that while still keeping N and M positive and D from blowing up off the grid.
 pub const FIT_RANGE_SLACK: f64 = 100.0;
 
+/// Band of a fit's range points *beyond* the grid (below the first sample and above the
+/// last one, including ω = 0 and ω = ∞), on |D|²: `[y_end / FIT_OFFGRID_SLACK,
+/// y_end · FIT_OFFGRID_SLACK]` around the nearer end sample, intersected with the
+/// [`FIT_RANGE_SLACK`] band. 4 on |D|² is a factor 2 on |D|: room for data that has not
+/// flattened at the ends, while a ratio dᵢ/dⱼ of two fits drifts by at most about 4
+/// beyond the grid (the band holds on the range grid's points and at 0 and ∞; between the
+/// points |D| may leave it by a few per cent). With the [`FIT_RANGE_SLACK`] band alone, fits on the robot joint
+/// (dkit issue #8) drifted by up to 10 beyond the data, and the scaled plant's H∞ norm
+/// peaked at 10⁷ rad/s at twice the grid's value, which made the next K-step's γ jump.
+pub const FIT_OFFGRID_SLACK: f64 = 4.0;
+
 /// Sanathanan–Koerner/Lawson iterations of a fit's least-squares start
 /// (`fit/least_squares.rs`): each is one SVD of a (samples × 2r+2) matrix, microseconds
 /// against the milliseconds of an LP; the linearised fit settles in 3–5 iterations and

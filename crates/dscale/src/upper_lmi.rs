@@ -132,6 +132,7 @@ pub fn upper_bound_lmi(
         bound: fast.bound / smax,
         d: fast.d.clone(),
         g: mixed.then(|| GScalings::zero(s)),
+        allowance: 0.0,
     };
     let mut lo = fast.lower_bracket / smax;
     let mut trial_hi: Option<(f64, f64)> = None;
@@ -143,7 +144,9 @@ pub fn upper_bound_lmi(
     let mut solves = 0;
     while solves < max_solves {
         let hi = best.bound;
-        if hi - lo <= rtol * hi {
+        // Converged: the bracket is within the tolerance, or within the rounding allowance
+        // of the best certificate (badly scaled (D, G) cannot be certified any closer).
+        if hi - lo <= rtol * hi + best.allowance {
             status = SolverStatus::Converged;
             break;
         }
@@ -221,6 +224,8 @@ struct Candidate {
     bound: f64,
     d: Scalings,
     g: Option<GScalings>,
+    /// The part of `bound` due to the certificate's rounding allowance.
+    allowance: f64,
 }
 
 /// The solution of one margin SDP.
@@ -305,9 +310,9 @@ impl Gevp<'_> {
                 continue;
             }
             let d = Scalings::from_squares(self.s, xs)?;
-            let bound = scalings::certify(self.m, &d, gs.as_ref())?;
+            let (bound, allowance) = scalings::certify_with_allowance(self.m, &d, gs.as_ref())?;
             if bound.is_finite() && best.as_ref().is_none_or(|b| bound < b.bound) {
-                best = Some(Candidate { bound, d, g: gs.clone() });
+                best = Some(Candidate { bound, d, g: gs.clone(), allowance });
             }
         }
         Ok(best)

@@ -46,11 +46,19 @@ pub struct FastOptions {
     /// Scalings to start from (typically the previous frequency of a sweep). When given, the
     /// Osborne and smooth stages are skipped and the descent starts at once on σ̄.
     pub warm_start: Option<Scalings>,
+    /// Stop the descent as soon as σ̄(D M D⁻¹) ≤ `target` (typically a known lower bound on μ
+    /// times `1 + gap`, when a smaller bound gains nothing). `None`: descend to convergence.
+    pub target: Option<f64>,
 }
 
 impl Default for FastOptions {
     fn default() -> FastOptions {
-        FastOptions { max_iterations: tol::FAST_MAX_ITER, tol: tol::FAST_TOL, warm_start: None }
+        FastOptions {
+            max_iterations: tol::FAST_MAX_ITER,
+            tol: tol::FAST_TOL,
+            warm_start: None,
+            target: None,
+        }
     }
 }
 
@@ -121,7 +129,9 @@ pub fn upper_bound_fast(
         });
     }
     let mn = Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] / smax);
-    let problem = Descent::new(mn, s);
+    // Stop level of the descent in the normalised problem (log σ̄ of M/σ̄(M)).
+    let stop = opts.target.filter(|t| *t > 0.0).map_or(f64::NEG_INFINITY, |t| (t / smax).ln());
+    let problem = Descent::new(mn, s, stop);
     let mut state = match &opts.warm_start {
         Some(w) => State::from_scalings(w),
         None => State::osborne(&problem),
@@ -200,6 +210,8 @@ struct Descent<'s> {
     s: &'s BlockStructure,
     slots: Vec<Slot>,
     np: usize,
+    /// Stop the nonsmooth stage once log σ̄ ≤ `stop` (`−∞`: no target).
+    stop: f64,
 }
 
 /// Current scalings and their inverses.
@@ -297,7 +309,7 @@ struct Eval {
 }
 
 impl<'s> Descent<'s> {
-    fn new(m: Mat<c64>, s: &'s BlockStructure) -> Descent<'s> {
+    fn new(m: Mat<c64>, s: &'s BlockStructure, stop: f64) -> Descent<'s> {
         let mut slots = Vec::with_capacity(s.blocks().len());
         let mut np = 0;
         for b in s.blocks() {
@@ -306,7 +318,7 @@ impl<'s> Descent<'s> {
             slots.push(Slot { offset: np, order, full });
             np += if full { 1 } else { order * order };
         }
-        Descent { m, s, slots, np }
+        Descent { m, s, slots, np, stop }
     }
 
     fn scaled(&self, st: &State) -> Mat<c64> {
@@ -451,8 +463,9 @@ impl<'s> Descent<'s> {
         let mut cur = self.eval(st, obj)?;
         let mut history = vec![cur.phi];
         let mut first = true;
+        let at_target = |e: &Eval| matches!(obj, Objective::Max) && e.phi <= self.stop;
         for _ in 0..max_iter {
-            if inf_norm(&cur.grad) <= ftol {
+            if inf_norm(&cur.grad) <= ftol || at_target(&cur) {
                 return Ok(true);
             }
             let mut dir = mat_vec(&hinv, &cur.grad, -1.0);
@@ -691,6 +704,19 @@ mod tests {
             upper_bound_fast(Mat::<c64>::zeros(3, 3).as_ref(), &s, &opts),
             Err(DscaleError::ScalingCount { got: 2, need: 3 })
         ));
+    }
+
+    #[test]
+    fn target_stops_the_descent_early() {
+        let s = BlockStructure::new(vec![Block::Full { rows: 2, cols: 2 }; 3]).unwrap();
+        let m = cmat(9, 6, 6);
+        let full = upper_bound_fast(m.as_ref(), &s, &FastOptions::default()).unwrap();
+        let target = full.bound * 1.05;
+        let opts = FastOptions { target: Some(target), ..Default::default() };
+        let early = upper_bound_fast(m.as_ref(), &s, &opts).unwrap();
+        assert!(early.bound <= target * (1.0 + 1e-12), "{} > target {target}", early.bound);
+        assert!(early.bound >= full.bound * (1.0 - 1e-9));
+        assert!(early.iterations < full.iterations, "{} vs {}", early.iterations, full.iterations);
     }
 
     #[test]

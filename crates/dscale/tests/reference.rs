@@ -65,8 +65,13 @@ fn constant_matrices_match_the_reference_lmi_bounds() {
         let lmi = upper_bound_lmi(m.as_ref(), &s, &LmiOptions::default()).unwrap();
         assert!(rel(lmi.bound, reference) <= 1e-4, "{name}: LMI {} vs {reference}", lmi.bound);
         assert!(lmi.bound >= lb * (1.0 - 1e-9), "{name}: LMI {} below lb {lb}", lmi.bound);
+        // On rank-one mixed cases the D, G optimum is approached only as (D, G) → ∞, where
+        // the certificate's rounding allowance (`certify`) keeps the bracket from closing to
+        // 1e-7: the bracketing may end at its SDP budget with a bound still within 1e-4.
+        let unbounded_optimum = case["kind"] == "rank1_exact" && s.has_real();
         assert!(
-            matches!(lmi.status, SolverStatus::Converged | SolverStatus::ReducedAccuracy),
+            matches!(lmi.status, SolverStatus::Converged | SolverStatus::ReducedAccuracy)
+                || unbounded_optimum && lmi.status == SolverStatus::MaxIterations,
             "{name}: {:?}",
             lmi.status
         );

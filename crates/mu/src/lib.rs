@@ -9,6 +9,9 @@
 //!   `dscale`), with scalings and gap.
 //! * [`sweep`] — [`mussv_system`]: bounds over frequency for an `Ss`, rayon-parallel, with
 //!   golden-section refinement of the peak.
+//! * [`upper_power_scaling`] — the upper bound certified from the power iteration's fixed
+//!   point (D with X bᵢ = wᵢ, Cholesky certificate), which lets `mussv` and sweeps skip the
+//!   descent when the gap is closed.
 //! * [`tol`] — every tolerance of the crate; errors are [`MuError`].
 //!
 //! Architecture invariant: `mu` computes bounds only; D-scale fitting and synthesis live in
@@ -22,6 +25,7 @@ pub use error::MuError;
 pub use lower_power_iteration::{LowerBound, LowerOptions, PowerVectors, lower_bound_power};
 pub mod mussv;
 pub mod sweep;
+pub mod upper_power_scaling;
 
 pub use mussv::{MuBounds, MussvOptions, UpperChoice, mussv};
 pub use sweep::{MuSweep, Refinement, SweepOptions, mussv_system};

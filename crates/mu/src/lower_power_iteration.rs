@@ -30,13 +30,23 @@
 //! the real block is not saturated). Its limit gives Q with an eigenvalue of MQ that is real
 //! only approximately; a **phase polish** then rotates the complex blocks,
 //! Q(φ) = Q_r + e^{jφ}Q_c, by a secant iteration on Im λ(φ)/|λ(φ)| = 0 so that the tracked
-//! eigenvalue becomes real, which is what makes the final Δ destabilising. The complex part
-//! alone (Q_r = 0, phase free) gives a second, always valid candidate; the larger is kept.
+//! eigenvalue becomes real, which is what makes the final Δ destabilising (the polish also
+//! tries the mirror phase π − φ*, since the defect has two roots per turn and the other may
+//! give the larger real eigenvalue). Coordinate ascent over the vertices qᵢ = ±1 follows, then
+//! a **reduced-gradient polish** of the real scalars: projected BFGS on |λ| over δ ∈ [−1, 1]ᵏ
+//! with the gradient from left/right eigenvectors and the phase eliminated through
+//! Im λ = 0 (see `Layout::gradient_polish`); it reaches the closed-form μ of rank-one M
+//! (Young 1994), where the plain iteration stopped at ~80 %. The complex part alone
+//! (Q_r = 0, phase free) gives a further, always valid candidate; the largest is kept.
 //!
 //! **Certification.** Whatever the iteration did, the returned bound is recomputed from the
 //! final Q by an eigenvalue decomposition of MQ, so it is a lower bound up to rounding:
 //! `bound = |λ|/max‖Qᵢ‖` and `delta = Q/λ` (phase included), and `singularity_residual`
-//! reports σ_min(I − MΔ) (zero in exact arithmetic).
+//! reports σ_min(I − MΔ) (zero in exact arithmetic). For complex structures Q = UVᴴ has rank
+//! r = (number of full blocks) + (sizes of the repeated scalars), and when r < Σ cᵢ the
+//! eigenvalue comes from the r×r matrix VᴴMU (same nonzero spectrum as MQ), and the residual
+//! is ‖(I − MΔ)x‖/‖x‖ ≥ σ_min(I − MΔ) for its eigenvector x, which avoids two n×n
+//! decompositions per point of a sweep.
 //!
 //! Restarts: one deterministic start from the dominant right singular vector of M (or the
 //! warm start), then `restarts` random complex Gaussian starts from a splitmix64 generator
@@ -97,7 +107,9 @@ pub struct LowerBound {
     /// The structured Δ, (Σ rᵢ)×(Σ cᵢ), with σ̄(Δ) = 1/bound and det(I − MΔ) ≈ 0 (zero when
     /// `bound` is 0).
     pub delta: Mat<c64>,
-    /// σ_min(I − MΔ): how singular the constructed Δ makes I − MΔ (1 when `bound` is 0).
+    /// How singular the constructed Δ makes I − MΔ: σ_min(I − MΔ), or for complex structures
+    /// the upper bound ‖(I − MΔ)x‖/‖x‖ on it with x the eigenvector behind Δ (1 when `bound`
+    /// is 0). Either way a small value proves det(I − MΔ) ≈ 0.
     pub singularity_residual: f64,
     /// Power iterations over all starts.
     pub iterations: usize,
@@ -175,6 +187,7 @@ pub fn lower_bound_power(
     let max_iter = if opts.max_iterations == 0 { tol::POWER_MAX_ITER } else { opts.max_iterations };
     let ptol = if opts.tol > 0.0 { opts.tol } else { tol::POWER_TOL };
     let layout = Layout::new(s);
+    let dense = Dense::new(m);
 
     let mnorm = frobenius(m);
     if mnorm == 0.0 {
@@ -196,7 +209,7 @@ pub fn lower_bound_power(
             _ => (rng.gaussian_vec(nr), rng.gaussian_vec(nr)),
         };
         starts += 1;
-        let run = layout.iterate(m, b0, w0, max_iter, ptol);
+        let run = layout.iterate(&dense, b0, w0, max_iter, ptol);
         iterations += run.iterations;
         let cand = layout.certify(m, &run)?;
         let better = best.as_ref().is_none_or(|b| cand.bound > b.bound);
@@ -209,9 +222,24 @@ pub fn lower_bound_power(
             break;
         }
     }
-    let Some(best) = best else { return Ok(zero_result(&layout, m.nrows())) };
-    let residual =
-        if best.bound > 0.0 { singularity_residual(m, best.delta.as_ref())? } else { 1.0 };
+    let Some(mut best) = best else { return Ok(zero_result(&layout, m.nrows())) };
+    // Mixed: reduced-gradient ascent on the real scalars of the best start (complex blocks
+    // fixed up to their common phase, which keeps the eigenvalue real), unless the target is
+    // already met.
+    let reached = opts.target.is_some_and(|t| best.bound >= t * (1.0 - ptol.max(tol::EPS.sqrt())));
+    if let Some(mut q) = best.mixed_q.take()
+        && !reached
+        && let Some((bound, delta)) = layout.gradient_polish(m, &mut q, m.nrows(), best.bound)?
+    {
+        best.bound = bound;
+        best.delta = delta;
+        best.residual = None;
+    }
+    let residual = match best.residual {
+        _ if best.bound == 0.0 => 1.0,
+        Some(r) => r,
+        None => singularity_residual(m, best.delta.as_ref())?,
+    };
     Ok(LowerBound {
         bound: best.bound,
         delta: best.delta,
@@ -230,6 +258,24 @@ fn singularity_residual(m: MatRef<'_, c64>, delta: MatRef<'_, c64>) -> Result<f6
     let x = Mat::from_fn(n, n, |i, j| if i == j { c64::ONE - md[(i, j)] } else { -md[(i, j)] });
     let sv = x.singular_values().map_err(|_| MuError::Decomposition { what: "SVD", n })?;
     Ok(sv.iter().copied().fold(f64::INFINITY, f64::min))
+}
+
+/// ‖(I − MΔ)x‖/‖x‖ ≥ σ_min(I − MΔ) for a vector x (the eigenvector of MQ behind Δ), 1 when
+/// x vanishes.
+fn eigenvector_residual(m: MatRef<'_, c64>, delta: MatRef<'_, c64>, x: &[c64]) -> f64 {
+    let nx = vnorm(x);
+    if nx == 0.0 || !nx.is_finite() {
+        return 1.0;
+    }
+    let dx: Vec<c64> = (0..delta.nrows())
+        .map(|i| x.iter().enumerate().fold(c64::ZERO, |acc, (j, xj)| acc + delta[(i, j)] * *xj))
+        .collect();
+    let mut r = 0.0;
+    for i in 0..m.nrows() {
+        let mdx = dx.iter().enumerate().fold(c64::ZERO, |acc, (j, d)| acc + m[(i, j)] * *d);
+        r += (x[i] - mdx).norm_sqr();
+    }
+    r.sqrt() / nx
 }
 
 fn zero_result(layout: &Layout, nc: usize) -> LowerBound {
@@ -317,6 +363,12 @@ struct Candidate {
     delta: Mat<c64>,
     converged: bool,
     vectors: PowerVectors,
+    /// ‖(I − MΔ)x‖/‖x‖ for the computed eigenvector x of MQ, when available: an upper bound
+    /// on σ_min(I − MΔ) that needs no SVD.
+    residual: Option<f64>,
+    /// Mixed structures: the Q after the vertex sweeps, from which the reduced-gradient
+    /// polish of the best start continues.
+    mixed_q: Option<Vec<BlockQ>>,
 }
 
 /// Per-block Q: a unit rank-one `u vᴴ` (full) or a scalar.
@@ -345,24 +397,49 @@ fn normalize(x: &mut [c64]) -> f64 {
     n
 }
 
-fn matvec(m: MatRef<'_, c64>, x: &[c64]) -> Vec<c64> {
-    let mut y = vec![c64::ZERO; m.nrows()];
-    for j in 0..m.ncols() {
-        let xj = x[j];
-        if xj == c64::ZERO {
-            continue;
-        }
-        for i in 0..m.nrows() {
-            y[i] += m[(i, j)] * xj;
-        }
-    }
-    y
+/// M stored column by column in one contiguous buffer, so that the products of the
+/// iteration run without allocation or index checks.
+struct Dense {
+    rows: usize,
+    cols: usize,
+    data: Vec<c64>,
 }
 
-fn matvec_adj(m: MatRef<'_, c64>, z: &[c64]) -> Vec<c64> {
-    (0..m.ncols())
-        .map(|j| (0..m.nrows()).fold(c64::ZERO, |acc, i| acc + m[(i, j)].conj() * z[i]))
-        .collect()
+impl Dense {
+    fn new(m: MatRef<'_, c64>) -> Dense {
+        let (rows, cols) = (m.nrows(), m.ncols());
+        let mut data = Vec::with_capacity(rows * cols);
+        for j in 0..cols {
+            for i in 0..rows {
+                data.push(m[(i, j)]);
+            }
+        }
+        Dense { rows, cols, data }
+    }
+
+    fn col(&self, j: usize) -> &[c64] {
+        &self.data[j * self.rows..(j + 1) * self.rows]
+    }
+
+    /// y = M x.
+    fn mul(&self, x: &[c64], y: &mut [c64]) {
+        y.fill(c64::ZERO);
+        for (j, &xj) in x.iter().enumerate().take(self.cols) {
+            if xj == c64::ZERO {
+                continue;
+            }
+            for (yi, mij) in y.iter_mut().zip(self.col(j)) {
+                *yi += *mij * xj;
+            }
+        }
+    }
+
+    /// y = Mᴴ z.
+    fn mul_adj(&self, z: &[c64], y: &mut [c64]) {
+        for (j, yj) in y.iter_mut().enumerate().take(self.cols) {
+            *yj = self.col(j).iter().zip(z).fold(c64::ZERO, |acc, (m, z)| acc + m.conj() * *z);
+        }
+    }
 }
 
 /// Phase of ⟨a, w⟩ for a complex scalar, its real part for a real scalar (1 if degenerate).
@@ -403,8 +480,8 @@ impl Layout {
     }
 
     /// z = Qᴴ w with Q aligned to (a, w).
-    fn apply_qh(&self, a: &[c64], w: &[c64], nc: usize) -> Vec<c64> {
-        let mut z = vec![c64::ZERO; nc];
+    fn apply_qh(&self, a: &[c64], w: &[c64], z: &mut [c64]) {
+        z.fill(c64::ZERO);
         let (na, nw) = (vnorm(a), vnorm(w));
         for s in &self.slots {
             let ai = &a[s.ao..s.ao + s.al];
@@ -427,12 +504,11 @@ impl Layout {
                 }
             }
         }
-        z
     }
 
     /// b = Q a with Q aligned to (a, w).
-    fn apply_q(&self, a: &[c64], w: &[c64]) -> Vec<c64> {
-        let mut b = vec![c64::ZERO; self.nr];
+    fn apply_q(&self, a: &[c64], w: &[c64], b: &mut [c64]) {
+        b.fill(c64::ZERO);
         let (na, nw) = (vnorm(a), vnorm(w));
         for s in &self.slots {
             let ai = &a[s.ao..s.ao + s.al];
@@ -455,7 +531,6 @@ impl Layout {
                 }
             }
         }
-        b
     }
 
     /// The per-block Q aligned to (a, w); degenerate full blocks get the unit vectors of
@@ -529,45 +604,102 @@ impl Layout {
             .fold(0.0, f64::max)
     }
 
-    /// One start of the two-sided power iteration.
-    fn iterate(
+    /// The eigenvalue of largest modulus of MQ and an eigenvector, for a complex structure.
+    ///
+    /// Q has the factored form U Vᴴ (a column per full block, k columns per repeated scalar
+    /// of size k), and the nonzero eigenvalues of MQ = (MU)Vᴴ are those of the r×r matrix
+    /// K = Vᴴ M U, with eigenvectors x = MU y for K y = λ y. When r < Σ cᵢ (full blocks) the
+    /// small K is decomposed instead of MQ.
+    fn dominant_eigenpair(
         &self,
         m: MatRef<'_, c64>,
+        q: &[BlockQ],
+        qm: MatRef<'_, c64>,
+    ) -> Result<Option<(c64, Vec<c64>)>, MuError> {
+        let nc = m.nrows();
+        if nc == 0 {
+            return Ok(None);
+        }
+        // Columns of U (length Σ rᵢ) and V (length Σ cᵢ), as (offset, values) pairs.
+        let mut uv: Vec<(usize, Vec<c64>, usize, Vec<c64>)> = Vec::new();
+        for (s, qi) in self.slots.iter().zip(q) {
+            match qi {
+                BlockQ::Full { u, v } => uv.push((s.bo, u.clone(), s.ao, v.clone())),
+                BlockQ::Scalar(x) => {
+                    for k in 0..s.al {
+                        uv.push((s.bo + k, vec![*x], s.ao + k, vec![c64::ONE]));
+                    }
+                }
+            }
+        }
+        let r = uv.len();
+        let dominant = |t: Mat<c64>| -> Result<Option<(c64, Vec<c64>)>, MuError> {
+            let n = t.nrows();
+            let evd = t.eigen().map_err(|_| MuError::Decomposition { what: "eigenvalues", n })?;
+            let lams = evd.S();
+            let Some(k) = (0..n).max_by(|&i, &j| lams[i].norm().total_cmp(&lams[j].norm())) else {
+                return Ok(None);
+            };
+            let y: Vec<c64> = (0..n).map(|i| evd.U()[(i, k)]).collect();
+            Ok(Some((lams[k], y)))
+        };
+        if r >= nc {
+            return dominant(m * qm);
+        }
+        // MU, column by column.
+        let mu = Mat::from_fn(nc, r, |i, t| {
+            let (bo, u, _, _) = &uv[t];
+            u.iter().enumerate().fold(c64::ZERO, |acc, (l, ul)| acc + m[(i, bo + l)] * *ul)
+        });
+        let k = Mat::from_fn(r, r, |s, t| {
+            let (_, _, ao, v) = &uv[s];
+            v.iter().enumerate().fold(c64::ZERO, |acc, (l, vl)| acc + vl.conj() * mu[(ao + l, t)])
+        });
+        let Some((lam, y)) = dominant(k)? else { return Ok(None) };
+        let x: Vec<c64> =
+            (0..nc).map(|i| (0..r).fold(c64::ZERO, |acc, t| acc + mu[(i, t)] * y[t])).collect();
+        Ok(Some((lam, x)))
+    }
+
+    /// One start of the two-sided power iteration (no allocation inside the loop).
+    fn iterate(
+        &self,
+        m: &Dense,
         mut b: Vec<c64>,
         mut w: Vec<c64>,
         max_iter: usize,
         ptol: f64,
     ) -> Run {
-        let nc = m.nrows();
+        let nc = m.rows;
         if normalize(&mut w) == 0.0 {
             w = vec![c64::ONE; self.nr];
             normalize(&mut w);
         }
         if normalize(&mut b) == 0.0 {
-            b = w.clone();
+            b.copy_from_slice(&w);
         }
         let mut a = vec![c64::ZERO; nc];
+        let mut z = vec![c64::ZERO; nc];
         let mut prev = f64::NAN;
         let mut iterations = 0;
         let mut converged = false;
         for _ in 0..max_iter {
             iterations += 1;
-            a = matvec(m, &b);
+            m.mul(&b, &mut a);
             let beta_a = normalize(&mut a);
             if beta_a == 0.0 {
                 break;
             }
-            let mut z = self.apply_qh(&a, &w, nc);
-            if vnorm(&z) == 0.0 {
+            self.apply_qh(&a, &w, &mut z);
+            if normalize(&mut z) == 0.0 {
                 break;
             }
-            normalize(&mut z);
-            w = matvec_adj(m, &z);
+            m.mul_adj(&z, &mut w);
             let beta_w = normalize(&mut w);
             if beta_w == 0.0 {
                 break;
             }
-            b = self.apply_q(&a, &w);
+            self.apply_q(&a, &w, &mut b);
             let done =
                 (beta_a - beta_w).abs() <= ptol * beta_a && (beta_a - prev).abs() <= ptol * beta_a;
             prev = beta_a;
@@ -588,14 +720,23 @@ impl Layout {
         if !self.has_real {
             let qm = self.q_matrix(&q, nc, c64::ONE, true);
             let qmax = self.q_max_norm(&q, true);
-            if let Some(lam) = dominant_eigenvalue(m, qm.as_ref())?
+            let mut residual = None;
+            if let Some((lam, x)) = self.dominant_eigenpair(m, &q, qm.as_ref())?
                 && lam.norm() > 0.0
                 && qmax > 0.0
             {
                 let delta = scaled(&qm, lam.conj() / lam.norm_sqr());
+                residual = Some(eigenvector_residual(m, delta.as_ref(), &x));
                 best = (lam.norm() / qmax, delta, run.converged);
             }
-            return Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors });
+            return Ok(Candidate {
+                bound: best.0,
+                delta: best.1,
+                converged: best.2,
+                vectors,
+                residual,
+                mixed_q: None,
+            });
         }
         // Mixed: polish the common phase of the complex blocks so that the tracked eigenvalue
         // is real, then improve the real scalars by coordinate ascent over the vertices ±1.
@@ -637,7 +778,185 @@ impl Layout {
                 best = (lam.norm() / qcmax, delta, false);
             }
         }
-        Ok(Candidate { bound: best.0, delta: best.1, converged: best.2, vectors })
+        Ok(Candidate {
+            bound: best.0,
+            delta: best.1,
+            converged: best.2,
+            vectors,
+            residual: None,
+            mixed_q: Some(q),
+        })
+    }
+
+    /// Projected reduced-gradient ascent of the real eigenvalue over the real scalars δ ∈
+    /// [−1, 1]ᵏ, the complex blocks kept fixed up to the common phase φ that the phase polish
+    /// adjusts to keep λ(δ, φ) of M(Q_r(δ) + e^{jφ}Q_c) real. With right and left
+    /// eigenvectors x, y of MQ, first-order perturbation theory gives
+    /// `∂λ/∂δᵢ = yᴴ M Eᵢ x / yᴴx` (Eᵢ the identity on block i) and
+    /// `∂λ/∂φ = j(λ − Σᵢ δᵢ ∂λ/∂δᵢ)`; eliminating dφ from `Im dλ = 0` leaves the reduced
+    /// gradient `gᵢ = Re ∂λ/∂δᵢ − Re ∂λ/∂φ · Im ∂λ/∂δᵢ / Im ∂λ/∂φ` of the real eigenvalue.
+    /// The ascent is projected BFGS (scalars at ±1 pushed outwards are frozen; the inverse
+    /// Hessian model of −|λ| is updated from successive reduced gradients), with steps
+    /// clamped to the box and halved until the polished bound grows. For rank-one M = a bᴴ,
+    /// λ = Σᵢ δᵢ bᵢᴴaᵢ + R e^{jφ} and the maximised |λ| = |Re c(δ)| + (R² − Im c(δ)²)^{1/2} is
+    /// concave in δ on each sign region (Young 1994, "The rank one mixed μ problem and
+    /// 'Kharitonov-type' analysis", Automatica 30(12)), so this reaches μ; in general it
+    /// climbs from the power iteration's point to a local maximum.
+    /// Two ascents are run: from the power iteration's Q and from the same Q with the real
+    /// scalars at 0 (where a real eigenvalue always exists, the complex part rotating freely),
+    /// since the first may start where no phase makes λ real.
+    /// Returns the best certified (bound, Δ) if it beats `current`.
+    fn gradient_polish(
+        &self,
+        m: MatRef<'_, c64>,
+        q: &mut [BlockQ],
+        nc: usize,
+        current: f64,
+    ) -> Result<Option<(f64, Mat<c64>)>, MuError> {
+        let mut zeroed = q.to_vec();
+        for (s, qi) in self.slots.iter().zip(zeroed.iter_mut()) {
+            if s.kind == Kind::Real {
+                *qi = BlockQ::Scalar(c64::ZERO);
+            }
+        }
+        let mut best = self.ascend(m, q, nc, current)?;
+        let level = best.as_ref().map_or(current, |b| b.0);
+        if let Some(b) = self.ascend(m, &mut zeroed, nc, level)? {
+            q.clone_from_slice(&zeroed);
+            best = Some(b);
+        }
+        Ok(best)
+    }
+
+    /// One projected-BFGS ascent of [`Self::gradient_polish`] from `q` (updated in place).
+    fn ascend(
+        &self,
+        m: MatRef<'_, c64>,
+        q: &mut [BlockQ],
+        nc: usize,
+        current: f64,
+    ) -> Result<Option<(f64, Mat<c64>)>, MuError> {
+        let reals: Vec<usize> =
+            (0..self.slots.len()).filter(|&k| self.slots[k].kind == Kind::Real).collect();
+        if reals.is_empty() || !self.has_complex {
+            return Ok(None);
+        }
+        let delta_of = |q: &[BlockQ], k: usize| match &q[k] {
+            BlockQ::Scalar(x) => x.re,
+            BlockQ::Full { .. } => 0.0,
+        };
+        let mut best: Option<(f64, Mat<c64>)> = None;
+        // The ascent's own level: the polished eigenvalue at the start (which may be below
+        // `current` when the best candidate so far came from another Q, e.g. the complex part
+        // alone); only results above `current` are returned.
+        let mut level = f64::NEG_INFINITY;
+        let mut h = identity(reals.len());
+        let mut prev: Option<(Vec<f64>, Vec<f64>, Vec<bool>)> = None;
+        for _ in 0..tol::MIXED_GRADIENT_STEPS {
+            let Some((lam, phase, true)) = self.phase_polish(m, q, nc)? else { break };
+            if level == f64::NEG_INFINITY {
+                level = lam.norm() / self.q_max_norm(q, true).max(tol::EPS);
+            }
+            let qm = self.q_matrix(q, nc, phase, true);
+            let Some((x, y)) = eigenvectors(m, qm.as_ref(), lam)? else { break };
+            let yx = dot(&y, &x);
+            if yx.norm() == 0.0 {
+                break;
+            }
+            // yᴴM as a row (length Σ rᵢ).
+            let ym: Vec<c64> = (0..m.ncols())
+                .map(|j| (0..nc).fold(c64::ZERO, |acc, i| acc + y[i].conj() * m[(i, j)]))
+                .collect();
+            let dl: Vec<c64> = reals
+                .iter()
+                .map(|&k| {
+                    let s = self.slots[k];
+                    (0..s.al).fold(c64::ZERO, |acc, t| acc + ym[s.bo + t] * x[s.ao + t]) / yx
+                })
+                .collect();
+            let real_part =
+                reals.iter().zip(&dl).fold(c64::ZERO, |acc, (&k, d)| acc + *d * delta_of(q, k));
+            let dphi = c64::new(0.0, 1.0) * (lam - real_part);
+            let sign = if lam.re < 0.0 { -1.0 } else { 1.0 };
+            let g: Vec<f64> = dl
+                .iter()
+                .map(|d| {
+                    let r = if dphi.im.abs() > tol::REAL_EIGENVALUE * lam.norm() {
+                        d.re - dphi.re * d.im / dphi.im
+                    } else {
+                        d.re
+                    };
+                    sign * r
+                })
+                .collect();
+            // Active set: a scalar at ±1 pushed outwards stays there; the quasi-Newton step
+            // uses the free variables only (reduced inverse Hessian), and the model restarts
+            // whenever the active set changes.
+            let deltas: Vec<f64> = reals.iter().map(|&k| delta_of(q, k)).collect();
+            let active: Vec<bool> = deltas
+                .iter()
+                .zip(&g)
+                .map(|(&d, &gi)| (d >= 1.0 && gi > 0.0) || (d <= -1.0 && gi < 0.0))
+                .collect();
+            let g: Vec<f64> =
+                g.iter().zip(&active).map(|(&gi, &a)| if a { 0.0 } else { gi }).collect();
+            match &prev {
+                Some((d0, g0, a0)) if *a0 == active => {
+                    // BFGS on −f: s = Δδ, y = −Δg; H stays positive definite (sᵀy > 0).
+                    let sv: Vec<f64> = deltas.iter().zip(d0).map(|(a, b)| a - b).collect();
+                    let yv: Vec<f64> = g0.iter().zip(&g).map(|(a, b)| a - b).collect();
+                    let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
+                    if sy > 0.0 {
+                        bfgs_update(&mut h, &sv, &yv, sy);
+                    }
+                }
+                Some(_) => h = identity(reals.len()),
+                None => {}
+            }
+            let mut dir: Vec<f64> = (0..reals.len())
+                .map(|i| {
+                    if active[i] {
+                        0.0
+                    } else {
+                        (0..reals.len()).filter(|&j| !active[j]).map(|j| h[i][j] * g[j]).sum()
+                    }
+                })
+                .collect();
+            if dir.iter().zip(&g).map(|(a, b)| a * b).sum::<f64>() <= 0.0 {
+                h = identity(reals.len());
+                dir = g.clone();
+            }
+            let dmax = dir.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if dmax == 0.0 || !dmax.is_finite() {
+                break;
+            }
+            prev = Some((deltas.clone(), g, active));
+            let mut step = (tol::MIXED_GRADIENT_FIRST_STEP / dmax).min(1.0);
+            let mut moved = false;
+            while step * dmax >= tol::MIXED_GRADIENT_MIN_STEP {
+                let mut trial = q.to_vec();
+                for ((&k, di), d) in reals.iter().zip(&dir).zip(&deltas) {
+                    let v = (d + step * di).clamp(-1.0, 1.0);
+                    trial[k] = BlockQ::Scalar(c64::new(v, 0.0));
+                }
+                match self.mixed_candidate(m, &trial, nc)? {
+                    Some((bound, delta)) if bound > level * (1.0 + tol::POWER_TOL) => {
+                        level = bound;
+                        if bound > current {
+                            best = Some((bound, delta));
+                        }
+                        q.clone_from_slice(&trial);
+                        moved = true;
+                        break;
+                    }
+                    _ => step *= 0.5,
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+        Ok(best)
     }
 
     /// The certified candidate of a mixed Q: the phase-polished real eigenvalue, as
@@ -767,33 +1086,107 @@ impl Layout {
                 .copied();
             return Ok(best_real.map(|l| (l, c64::ONE, true)));
         }
-        let (mut phi0, mut g0, mut lam) = (0.0_f64, defect(lam0), lam0);
-        // First trial: the rotation that would make λ real if every block were complex.
-        let mut phi1 = -g0;
         let track = |ev: &[c64], prev: c64| -> Option<c64> {
             ev.iter().min_by(|x, y| (**x - prev).norm().total_cmp(&(**y - prev).norm())).copied()
         };
-        for _ in 0..tol::PHASE_POLISH_STEPS {
-            let ev = eig_at(phi1)?;
-            let Some(l1) = track(&ev, lam) else { return Ok(None) };
-            let g1 = defect(l1);
-            lam = l1;
-            if is_real(l1) {
-                return Ok(Some((l1, c64::new(phi1.cos(), phi1.sin()), true)));
+        // Secant on the defect from (φ₀, λ₀); returns (λ, φ, is_real).
+        let secant = |phi_start: f64,
+                      lam_start: c64|
+         -> Result<Option<(c64, f64, bool)>, MuError> {
+            let (mut phi0, mut g0, mut lam) = (phi_start, defect(lam_start), lam_start);
+            // First trial: the rotation that would make λ real if every block were complex.
+            let mut phi1 = phi_start - g0;
+            for _ in 0..tol::PHASE_POLISH_STEPS {
+                let ev = eig_at(phi1)?;
+                let Some(l1) = track(&ev, lam) else { return Ok(None) };
+                let g1 = defect(l1);
+                lam = l1;
+                if is_real(l1) {
+                    return Ok(Some((l1, phi1, true)));
+                }
+                let denom = g1 - g0;
+                let step = if denom.abs() > tol::EPS { -g1 * (phi1 - phi0) / denom } else { -g1 };
+                let step = step.clamp(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
+                (phi0, g0) = (phi1, g1);
+                phi1 += step;
             }
-            let denom = g1 - g0;
-            let step = if denom.abs() > tol::EPS { -g1 * (phi1 - phi0) / denom } else { -g1 };
-            let step = step.clamp(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
-            (phi0, g0) = (phi1, g1);
-            phi1 += step;
+            Ok(Some((lam, phi1, false)))
+        };
+        let Some(first) = secant(0.0, lam0)? else { return Ok(None) };
+        // The defect has (at least) two roots per turn: for rank-one M, λ(φ) = c + R e^{jφ}
+        // is real at φ* and π − φ*, one of them of larger modulus. Polish from the mirror
+        // phase too and keep the larger real eigenvalue.
+        let mut best = first;
+        if first.2 {
+            let mirror = std::f64::consts::PI - first.1;
+            let ev = eig_at(mirror)?;
+            if let Some(&l) = ev.iter().max_by(|x, y| x.norm().total_cmp(&y.norm()))
+                && l.norm() > 0.0
+            {
+                let other = if is_real(l) { Some((l, mirror, true)) } else { secant(mirror, l)? };
+                if let Some(o) = other
+                    && o.2
+                    && o.0.norm() > best.0.norm()
+                {
+                    best = o;
+                }
+            }
         }
-        Ok(Some((lam, c64::new(phi1.cos(), phi1.sin()), false)))
+        let (lam, phi, real) = best;
+        Ok(Some((lam, c64::new(phi.cos(), phi.sin()), real)))
+    }
+}
+
+fn identity(n: usize) -> Vec<Vec<f64>> {
+    (0..n).map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect()).collect()
+}
+
+/// Inverse-Hessian BFGS update H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, ρ = 1/(sᵀy).
+fn bfgs_update(h: &mut [Vec<f64>], s: &[f64], y: &[f64], sy: f64) {
+    let n = s.len();
+    let rho = 1.0 / sy;
+    let hy: Vec<f64> = h.iter().map(|row| row.iter().zip(y).map(|(a, b)| a * b).sum()).collect();
+    let yhy: f64 = y.iter().zip(&hy).map(|(a, b)| a * b).sum();
+    for i in 0..n {
+        for j in 0..n {
+            h[i][j] += -rho * (s[i] * hy[j] + hy[i] * s[j]) + (rho * rho * yhy + rho) * s[i] * s[j];
+        }
     }
 }
 
 /// `x·c`.
 fn scaled(x: &Mat<c64>, c: c64) -> Mat<c64> {
     Mat::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] * c)
+}
+
+/// A right and a left eigenvector (x, y).
+type EigenvectorPair = (Vec<c64>, Vec<c64>);
+
+/// Right and left eigenvectors (x, y) of M·Q for its eigenvalue closest to `lam`
+/// (`MQx = λx`, `yᴴMQ = λyᴴ`), from the decompositions of MQ and (MQ)ᴴ.
+fn eigenvectors(
+    m: MatRef<'_, c64>,
+    q: MatRef<'_, c64>,
+    lam: c64,
+) -> Result<Option<EigenvectorPair>, MuError> {
+    let x = m * q;
+    let n = x.nrows();
+    if n == 0 {
+        return Ok(None);
+    }
+    let pick = |a: &Mat<c64>, target: c64| -> Result<Option<Vec<c64>>, MuError> {
+        let evd = a.eigen().map_err(|_| MuError::Decomposition { what: "eigenvectors", n })?;
+        let s = evd.S();
+        let Some(k) =
+            (0..n).min_by(|&i, &j| (s[i] - target).norm().total_cmp(&(s[j] - target).norm()))
+        else {
+            return Ok(None);
+        };
+        Ok(Some((0..n).map(|i| evd.U()[(i, k)]).collect()))
+    };
+    let Some(right) = pick(&x, lam)? else { return Ok(None) };
+    let Some(left) = pick(&x.adjoint().to_owned(), lam.conj())? else { return Ok(None) };
+    Ok(Some((right, left)))
 }
 
 /// Eigenvalues of M·Q (Σ cᵢ square).

@@ -3,7 +3,15 @@
 //! the worst-case Δ of the lower bound and the scalings (D, G) of the upper bound.
 //!
 //! # Method
-//! The upper bound comes from `dscale`: by default the fast bound (Osborne balancing and
+//! **Complex structures, fast bound** (the default): gap first. One start of the power
+//! iteration gives a certified lower bound β and vectors from which
+//! [`crate::upper_power_scaling`] builds the D that makes β a singular value of D M D⁻¹; when
+//! a Cholesky test certifies σ̄(DMD⁻¹) ≤ β(1 + gap_target), both bounds are final (the usual
+//! case, ~50 µs for 12×12). Otherwise the descent of [`dscale::upper_bound_fast`] runs, stopped
+//! as soon as it reaches β(1 + gap_target), and if a gap remains the random restarts of the
+//! lower bound follow with the upper bound as target.
+//!
+//! **Otherwise**: the upper bound comes from `dscale`: by default the fast bound (Osborne balancing and
 //! quasi-Newton descent on σ̄(D M D⁻¹), [`dscale::upper_bound_fast`]), optionally polished by
 //! the exact D or D, G LMI ([`dscale::upper_bound_lmi`], Fan, Tits & Doyle 1991). The lower
 //! bound is the power iteration of [`crate::lower_power_iteration`], run with the upper bound
@@ -12,6 +20,8 @@
 
 use crate::error::MuError;
 use crate::lower_power_iteration::{LowerBound, LowerOptions, lower_bound_power};
+use crate::tol;
+use crate::upper_power_scaling::power_scaling_bound;
 use dscale::{
     BlockStructure, FastOptions, GScalings, LmiOptions, Scalings, UpperBound, upper_bound_fast,
     upper_bound_lmi,
@@ -41,6 +51,9 @@ pub struct MussvOptions {
     pub lmi: LmiOptions,
     /// Options of the power-iteration lower bound (seed, restarts, warm start).
     pub lower: LowerOptions,
+    /// Relative gap `(upper − lower)/upper` at which both bounds are good enough and the
+    /// computation stops (`0.0` → `tol::MUSSV_GAP_TARGET`); used by [`UpperChoice::Fast`].
+    pub gap_target: f64,
 }
 
 /// Bounds on μ_Δ(M) for one matrix.
@@ -105,6 +118,9 @@ pub fn mussv(
 ) -> Result<MuBounds, MuError> {
     s.check_matrix(m.nrows(), m.ncols())?;
     crate::lower_power_iteration::check_finite("M", m)?;
+    if opts.upper == UpperChoice::Fast && !s.has_real() {
+        return mussv_gap_first(m, s, opts);
+    }
     let upper = match opts.upper {
         UpperChoice::Fast => upper_bound_fast(m, s, &opts.fast)?,
         UpperChoice::Lmi => {
@@ -120,6 +136,41 @@ pub fn mussv(
         ..opts.lower.clone()
     };
     let lower = lower_bound_power(m, s, &lower_opts)?;
+    Ok(combine(lower, upper))
+}
+
+/// The complex fast path: the first power-iteration start, the D of its fixed point
+/// ([`crate::upper_power_scaling`]); the descent and the restarts only when that leaves a gap
+/// above the target.
+fn mussv_gap_first(
+    m: MatRef<'_, c64>,
+    s: &BlockStructure,
+    opts: &MussvOptions,
+) -> Result<MuBounds, MuError> {
+    let gap = if opts.gap_target > 0.0 { opts.gap_target } else { tol::MUSSV_GAP_TARGET };
+    let first_opts = LowerOptions { restarts: 0, target: None, ..opts.lower.clone() };
+    let first = lower_bound_power(m, s, &first_opts)?;
+    if let Some(upper) = power_scaling_bound(m, s, &first, gap)? {
+        return Ok(combine(first, upper));
+    }
+    let fast = FastOptions { target: Some(first.bound * (1.0 + gap)), ..opts.fast.clone() };
+    let mut upper = upper_bound_fast(m, s, &fast)?;
+    if upper.bound <= first.bound * (1.0 + gap) {
+        return Ok(combine(first, upper));
+    }
+    // A gap remains: the restarts (the first start resumes from its own fixed point).
+    let restart_opts = LowerOptions {
+        warm_start: Some(first.vectors.clone()),
+        target: Some(upper.bound),
+        ..opts.lower.clone()
+    };
+    let again = lower_bound_power(m, s, &restart_opts)?;
+    let lower = if again.bound > first.bound { again } else { first };
+    if let Some(better) = power_scaling_bound(m, s, &lower, gap)?
+        && better.bound < upper.bound
+    {
+        upper = better;
+    }
     Ok(combine(lower, upper))
 }
 

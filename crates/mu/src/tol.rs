@@ -71,3 +71,53 @@ pub const REFINE_TOL: f64 = 1e-4;
 /// bracket of one grid cell (say 10 % wide) to [`REFINE_TOL`] takes ⌈ln(1e-3)/ln(0.618)⌉ = 15
 /// steps; 40 leaves room for wide cells.
 pub const REFINE_MAX_EVALUATIONS: usize = 40;
+
+/// Certification levels of the power-scaling upper bound ([`crate::upper_power_scaling`]):
+/// the bound is the smallest `β·(1 + level)` (β the lower bound) at which the Cholesky test
+/// proves σ̄(D M D⁻¹) ≤ bound, trying the levels in this (decreasing) order and stopping at
+/// the first failure. The largest level is the loosest gap ever accepted by this path; the
+/// smallest, 1e-10, is near the accuracy to which a power-iteration fixed point (stopped at
+/// [`POWER_TOL`]) determines D, below which the test would fail on rounding alone.
+pub const POWER_SCALING_LEVELS: [f64; 4] = [1e-4, 1e-6, 1e-8, 1e-10];
+
+/// Default relative gap `(upper − lower)/upper` at which [`crate::mussv()`] stops improving
+/// either bound (`MussvOptions::gap_target`): once the power-scaling D or the descent
+/// certifies an upper bound within it of the lower bound, both are within it of μ, so further
+/// descent gains nothing. 1e-6 keeps single-matrix results at the accuracy of the descent
+/// ([`dscale::tol::FAST_TOL`] is 1e-7) for callers that compare them tightly.
+pub const MUSSV_GAP_TARGET: f64 = 1e-6;
+
+/// Default gap target of a frequency sweep (`SweepOptions::gap_target`): sweeps are compared
+/// with the LMI optimum at 1e-3 relative, and a gap of 1e-4 guarantees ten times that
+/// accuracy while letting most points stop at the power-scaling certificate.
+pub const SWEEP_GAP_TARGET: f64 = 1e-4;
+
+/// Default power-iteration tolerance of a sweep (`SweepOptions::default().lower.tol`): the
+/// D of the power-scaling certificate is accurate to about this much relative, which makes
+/// the certified gap ≈ 10·tol = 1e-6, a hundred times below [`SWEEP_GAP_TARGET`], at a third
+/// of the iterations [`POWER_TOL`] needs (measured on the 20-state benchmark sweep).
+pub const SWEEP_POWER_TOL: f64 = 1e-7;
+
+/// Maximum accepted steps of the reduced-gradient polish of the real scalars after the mixed
+/// power iteration (`lower_power_iteration`): each step costs two eigendecompositions of MQ
+/// plus one phase polish per trial. On the rank-one reference cases (where the maximised
+/// function is concave) 20–40 steps reach the closed-form μ to 1e-6; 60 bounds the work.
+pub const MIXED_GRADIENT_STEPS: usize = 60;
+
+/// First step of the reduced-gradient polish, in units of the real scalars (whose range is
+/// [−1, 1]): a quarter of the half-range, doubled after each accepted step, halved after a
+/// rejected one.
+pub const MIXED_GRADIENT_FIRST_STEP: f64 = 0.25;
+
+/// The reduced-gradient polish stops when its step falls below this (δ resolved to 1e-6,
+/// which moves the bound by ~1e-6 relative).
+pub const MIXED_GRADIENT_MIN_STEP: f64 = 1e-6;
+
+/// The power-scaling upper bound is not used when a block of the fixed point's vectors is
+/// this small relative to the whole vector (‖bᵢ‖ ≤ POWER_SCALING_MIN_BLOCK·‖b‖ or the same
+/// for w): such a block barely takes part in the worst case, the optimal D is then far from
+/// unique, and `xᵢ = ‖wᵢ‖/‖bᵢ‖` is a ratio of two small, inaccurate numbers that can be
+/// extreme. The descent, warm-started from the neighbouring frequency, returns a D that
+/// varies smoothly with ω instead, which is what D-K iteration fits (a D that jumps by orders
+/// of magnitude across the grid made a D-K step fail on the distillation benchmark).
+pub const POWER_SCALING_MIN_BLOCK: f64 = 1e-3;

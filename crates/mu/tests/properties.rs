@@ -10,7 +10,10 @@
 //! * single full block ⇒ lower = upper = σ̄(M); one repeated complex scalar ⇒ lower = ρ(M);
 //! * ≤ 3 full blocks ⇒ the D bound is exact (Doyle 1982): lower ≈ upper (1e-3 relative);
 //! * invariances: μ(DMD⁻¹) = μ(M) for D commuting with Δ, μ(αM) = |α|μ(M);
-//! * the worst Δ makes I − MΔ singular and σ̄(Δ) = 1/lower.
+//! * the worst Δ makes I − MΔ singular and σ̄(Δ) = 1/lower;
+//! * mixed rank-one M (one or two real scalars, full blocks): the lower bound reaches the closed-form
+//!   μ of Young 1994 to 1e-4 (the upper D, G bound is ≥ it);
+//! * the upper bound is certified by its D: σ̄(D M D⁻¹) ≤ upper ≤ σ̄(D M D⁻¹)·(1 + 1e-4).
 
 use dscale::{Block, BlockStructure};
 use faer::{Mat, MatRef, c64};
@@ -18,6 +21,9 @@ use mu::{MussvOptions, mussv};
 use proptest::prelude::*;
 use rand::Rng;
 use testkit::strategies::{random_mat, rng};
+
+mod common;
+use common::rank_one_mixed_mu;
 
 fn random_cmat(seed: u64, r: usize, c: usize) -> Mat<c64> {
     let mut g = rng(seed);
@@ -93,6 +99,45 @@ proptest! {
                 }
             }
         }
+    }
+
+    #[test]
+    fn upper_bound_is_certified_by_its_scalings(seed in any::<u64>()) {
+        // Whatever path produced it (power-scaling Cholesky certificate or descent), the
+        // upper bound is ≥ σ̄(D M D⁻¹) recomputed by SVD for the returned D.
+        let s = random_structure(seed, 4, false);
+        let m = random_cmat(seed, s.delta_cols(), s.delta_rows());
+        let b = bounds(m.as_ref(), &s);
+        let exact = dscale::certify(m.as_ref(), &b.d, None).unwrap();
+        prop_assert!(exact <= b.upper * (1.0 + 1e-12), "σ̄(DMD⁻¹) {exact} > upper {}", b.upper);
+        prop_assert!(b.upper <= exact * (1.0 + 1e-4), "upper {} far above σ̄(DMD⁻¹) {exact}", b.upper);
+    }
+
+    #[test]
+    fn rank_one_mixed_lower_bound_reaches_the_closed_form(seed in any::<u64>()) {
+        // One or two real scalars and full blocks in random order, M = a bᴴ: the power
+        // iteration with its reduced-gradient polish must reach the exact μ (Young 1994).
+        // With three or more reals the polish is still local and can stall (a case at 28 %
+        // of μ was found), so those are not claimed.
+        let mut g = rng(seed ^ 0x5EED);
+        let nreal = g.random_range(1..=2);
+        let mut blocks: Vec<Block> = (0..nreal).map(|_| Block::RepeatedReal { size: 1 }).collect();
+        for _ in 0..g.random_range(1..=2) {
+            let k = g.random_range(1..=2);
+            blocks.push(Block::Full { rows: k, cols: k });
+        }
+        let rot = g.random_range(0..blocks.len());
+        blocks.rotate_left(rot);
+        let s = BlockStructure::new(blocks).unwrap();
+        let a = random_cmat(seed, s.delta_cols(), 1);
+        let b = random_cmat(seed ^ 1, s.delta_rows(), 1);
+        let m = &a * b.adjoint();
+        let exact = rank_one_mixed_mu(&m, &s).expect("rank one");
+        let opts = MussvOptions { upper: mu::UpperChoice::Lmi, ..MussvOptions::default() };
+        let bnd = mussv(m.as_ref(), &s, &opts).unwrap();
+        prop_assert!(bnd.lower <= exact * (1.0 + 1e-7), "lower {} > exact {exact}", bnd.lower);
+        prop_assert!(bnd.lower >= exact * (1.0 - 1e-4), "lower {} < exact {exact} (upper {}, {:?})", bnd.lower, bnd.upper, s);
+        prop_assert!(bnd.upper >= exact * (1.0 - 1e-6), "upper {} < exact {exact}", bnd.upper);
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //!
 //! Checks: our lower bound ≥ their lower bound·(1 − 1e-3), our upper bound ≤ their best
 //! certified upper bound·(1 + 1e-3), and on the frequency cases the peak of the upper bound
-//! within 1e-3 of theirs.
+//! within 1e-3 of theirs. The rank-one mixed cases are also checked against the closed form
+//! of rank-one μ (Young 1994), computed here independently of the file.
 
 use dscale::{Block, BlockStructure};
 use faer::{Mat, c64};
@@ -12,6 +13,9 @@ use mu::{MussvOptions, Refinement, SweepOptions, UpperChoice, mussv, mussv_syste
 use serde_json::Value;
 use statespace::Ss;
 use testkit::refdata;
+
+mod common;
+use common::rank_one_mixed_mu;
 
 fn cmat(v: &Value) -> Mat<c64> {
     let re = refdata::mat(&v["re"]);
@@ -37,9 +41,6 @@ fn structure(v: &Value) -> BlockStructure {
     BlockStructure::new(blocks).expect("valid structure")
 }
 
-/// Cases where our mixed lower bound is known to fall short of the reference's.
-const KNOWN_MIXED_SHORTFALL: &[&str] = &["rank1_mixed_R1_R1_R1_C2"];
-
 #[test]
 fn constant_matrices_match_the_reference_bounds() {
     let data = refdata::load("mu.json");
@@ -55,11 +56,7 @@ fn constant_matrices_match_the_reference_bounds() {
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let lb = refdata::num(&case["lb"]);
         let ub = refdata::num(&case["mu_upper"]);
-        // Known shortfall of the mixed power iteration (see the crate report): on this
-        // rank-one mixed case the lower bound reaches only ~80 % of the exact μ. Pinned so
-        // that a regression below 75 % fails.
-        let factor = if KNOWN_MIXED_SHORTFALL.contains(&name) { 0.75 } else { 1.0 - 1e-3 };
-        if b.lower < lb * factor {
+        if b.lower < lb * (1.0 - 1e-3) {
             failures.push(format!("{name}: lower {} < reference {lb}", b.lower));
         }
         if b.upper > ub * (1.0 + 1e-3) {
@@ -106,4 +103,34 @@ fn frequency_sweeps_match_the_reference_peak() {
             r.peak_lower
         );
     }
+}
+
+#[test]
+fn rank_one_mixed_cases_reach_the_closed_form() {
+    let data = refdata::load("mu.json");
+    let mut checked = 0;
+    for case in data["cases"].as_array().expect("cases") {
+        let name = case["name"].as_str().unwrap_or("?");
+        let s = structure(&case["structure"]);
+        if !s.has_real() {
+            continue;
+        }
+        let m = cmat(&case["M"]);
+        let Some(exact) = rank_one_mixed_mu(&m, &s) else { continue };
+        checked += 1;
+        let b = mussv(
+            m.as_ref(),
+            &s,
+            &MussvOptions { upper: UpperChoice::Lmi, ..MussvOptions::default() },
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(b.lower >= exact * (1.0 - 1e-6), "{name}: lower {} < exact {exact}", b.lower);
+        assert!(b.lower <= exact * (1.0 + 1e-7), "{name}: lower {} > exact {exact}", b.lower);
+        assert!(b.upper >= exact * (1.0 - 1e-9), "{name}: upper {} < exact {exact}", b.upper);
+        if case["kind"] == "rank1_exact" {
+            let lb = refdata::num(&case["lb"]);
+            assert!((exact - lb).abs() <= 1e-6 * lb, "{name}: closed form {exact} vs file {lb}");
+        }
+    }
+    assert!(checked >= 2, "expected the rank-one mixed cases in mu.json, found {checked}");
 }
