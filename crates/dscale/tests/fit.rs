@@ -214,3 +214,46 @@ fn automatic_order_regression_seed_860369309732275159() {
             .unwrap();
     assert!(exact.max_log_error < 1e-3, "{:?}", exact.errors_by_order);
 }
+
+/// dkit issue #8, item 6: beyond the grid a fit stays near the end samples. Data that has
+/// not flattened at the ends (|D| = |(s + 0.01)(s + 0.05)/((s + 20)(s + 100))| on 0.1 … 10
+/// rad/s, still rising with slope 2 at both ends: the true D changes by 10⁴ per two decades
+/// beyond the grid) must give a D whose magnitude at every frequency off the grid, and at
+/// 0 and ∞, is within `FIT_OFFGRID_SLACK` on |D|² (a factor 2 on |D|) of the nearer end
+/// sample, widened by the fit's own error. The band is imposed on the fit's range grid
+/// (`FIT_RANGE_POINTS_PER_DECADE` points per decade, and 0 and ∞), so between those points
+/// the magnitude may leave it slightly: 10 % is allowed (measured: 1.3 % at order 3).
+#[test]
+fn fit_stays_near_the_end_samples_off_the_grid() {
+    let w = logspace(-1.0, 1.0, 21);
+    let z = [c64::new(-0.01, 0.0), c64::new(-0.05, 0.0)];
+    let p = [c64::new(-20.0, 0.0), c64::new(-100.0, 0.0)];
+    let d: Vec<f64> = w.iter().map(|&w| zpk_mag(&z, &p, 1.0, w)).collect();
+    for order in [1, 2, 3] {
+        let f = fit_magnitude(
+            &w,
+            &d,
+            &FitOptions { order: FitOrder::Fixed(order), ..FitOptions::default() },
+        )
+        .unwrap();
+        check_fit_is_stable_min_phase(&f);
+        let bound = dscale::tol::FIT_OFFGRID_SLACK.sqrt() * f.max_log_error.exp() * 1.1;
+        let (first, last) = (d[0], d[d.len() - 1]);
+        for k in 1..=40 {
+            let below = 0.1 * 10f64.powf(-0.25 * k as f64);
+            let above = 10.0 * 10f64.powf(0.25 * k as f64);
+            for (wk, end) in [(below, first), (above, last)] {
+                let ratio = f.magnitude(wk) / end;
+                assert!(
+                    ratio <= bound && ratio >= 1.0 / bound,
+                    "order {order}: |D(j{wk:e})| = {} vs end sample {end} (bound {bound})",
+                    f.magnitude(wk)
+                );
+            }
+        }
+        // D(∞) = gain, D(0) = gain·∏ z/p.
+        let d0 = f.zeros.iter().zip(&f.poles).fold(f.gain, |v, (z, p)| v * (z / p).norm());
+        assert!(f.gain / last <= bound && last / f.gain <= bound, "D(∞) = {}", f.gain);
+        assert!(d0 / first <= bound && first / d0 <= bound, "D(0) = {d0}");
+    }
+}

@@ -30,16 +30,34 @@
 //!    ratios are closest to the data's is kept (on the distillation example the
 //!    uncertainty blocks' fits, made separately against the performance block, disagreed
 //!    with each other by up to twice the fit error; normalising by one of them fits their
-//!    ratio almost exactly). The fits are absorbed into the plant for the next K-step.
+//!    ratio almost exactly). The performance block is preferred as the reference (its
+//!    D = 1, the usual normalisation; [`tol::MUSYN_REFERENCE_PREFERENCE`]). The fits are
+//!    absorbed into the plant for the next K-step.
 //!
-//! The controller with the lowest peak μ is kept (D-K is not monotone). The iteration stops
-//! at `max_iter`, when the peak μ is below `target_mu`, when the best peak has improved
-//! by less than `tol` (relative) over the last [`tol::MUSYN_STALL_WINDOW`] iterations, or
-//! when a K-step fails after the first iteration ([`MusynStop::KStepFailed`], the reason in
-//! [`MusynSolution::k_step_failure`]). An optional final Hankel-norm reduction of the
-//! controller (Glover 1984, via `reduce`, on a diagonally balanced realization) is kept only
-//! if it loses at most `reduce_margin` (relative) of robust performance; a reduction that
-//! fails is reported, not an error.
+//! The controller with the lowest peak μ is kept (D-K is not monotone). Late iterations
+//! are sensitive to the D data (a small change in them moves the trajectory), so a step
+//! that goes wrong is not followed: when an iteration's peak μ exceeds the best by more
+//! than [`tol::MUSYN_RESTART_MARGIN`], or its K-step fails, the next D-step restarts from
+//! the best iteration's scalings with a damped update, `D = D_best^(1−α)·D_data^α` on each
+//! scaling's magnitude (α = [`tol::MUSYN_DAMPING`], smaller on consecutive restarts, down
+//! to [`tol::MUSYN_DAMPING_MIN`]; 1 again after an improvement): a backtracking step on
+//! the D update between the best iteration's scalings and the new data. After a failed
+//! K-step, D_data are the data the failed scalings were fitted to (or, if those were the
+//! best iteration's own, α moves from the data of the best K-step's scalings towards the
+//! best iteration's). The fits keep |D| near the grid's end values beyond the grid
+//! ([`dscale::fit_scalings`]), so the scaled plant's H∞ norm, which the K-step minimises,
+//! does not peak off the grid.
+//!
+//! The iteration stops at `max_iter`, when the peak μ is below `target_mu`, when the best
+//! peak has improved by less than `tol` (relative) over the last
+//! [`tol::MUSYN_STALL_WINDOW`] iterations (a failed K-step counts as an iteration without
+//! improvement), or when a K-step fails in the last iteration or with α at its floor
+//! ([`MusynStop::KStepFailed`], the reason in [`MusynSolution::k_step_failure`]); every
+//! failed K-step is recorded in the history with its reason
+//! ([`IterationRecord::k_step_failure`]). An optional final Hankel-norm reduction of the
+//! controller (Glover 1984, via `reduce`, on a diagonally balanced realization) is kept
+//! only if it loses at most `reduce_margin` (relative) of robust performance; a reduction
+//! that fails is reported, not an error.
 //!
 //! Each iteration's record carries its timing per step (K-step, μ sweep, fitting) and the
 //! fitted scalings its K-step used (orders, poles, zeros, magnitude error).
@@ -117,12 +135,32 @@ pub struct IterationRecord {
     /// The fitted scalings absorbed into this K-step's plant (`None` in iteration 1): each
     /// scalar fit with its order, poles, zeros and magnitude error on the grid.
     pub d_fit: Option<DFit>,
+    /// Damping α of the D-step that produced this K-step's scalings: 1 for the plain D-K
+    /// update (and in iteration 1), below 1 for a D-step restarted from the best
+    /// iteration's scalings (`D_best^(1−α)·D_data^α`, [`tol::MUSYN_DAMPING`]).
+    pub damping: f64,
+    /// Why this iteration's K-step failed (`None` when it succeeded). A failed iteration
+    /// has `gamma = mu_peak = ∞`, `mu_peak_frequency` NaN, no controller (`controller_order`
+    /// 0) and an empty `mu_curve`; the next D-step restarts from the best iteration's
+    /// scalings.
+    pub k_step_failure: Option<String>,
 }
 
 impl std::fmt::Display for IterationRecord {
     /// One line as MATLAB's `musyn` prints: iteration, K-step γ, peak μ, D-fit orders,
-    /// controller order, time.
+    /// controller order, time (and the damping of a restarted D-step, or why the K-step
+    /// failed).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(e) = &self.k_step_failure {
+            return write!(
+                f,
+                "iter {:2}  K-step failed: {e}  D-fit orders {:?} (damping {})  {:.2} s",
+                self.iteration, self.fit_orders, self.damping, self.seconds
+            );
+        }
+        if self.damping < 1.0 {
+            write!(f, "[D damped, α = {}]  ", self.damping)?;
+        }
         write!(
             f,
             "iter {:2}  gamma {:.4}  peak mu {:.4} (at {:.3e} rad/s)  D-fit orders {:?}  K order {}  {:.2} s",
@@ -220,8 +258,9 @@ pub enum MusynStop {
     MaxIterations,
     /// A K-step failed after the first iteration (the scaled plant broke an assumption of
     /// `hinfsyn`, or the controller does not stabilise the unscaled loop, or the loop has a
-    /// pole on a grid frequency); the best controller so far is returned and
-    /// [`MusynSolution::k_step_failure`] says why.
+    /// pole on a grid frequency) in the last iteration or with the restart damping already
+    /// at [`tol::MUSYN_DAMPING_MIN`] (earlier failures restart the D-step); the best
+    /// controller so far is returned and [`MusynSolution::k_step_failure`] says why.
     KStepFailed,
 }
 
@@ -341,7 +380,8 @@ fn scaled_plant(p: &MusynProblem<'_>, d: &DFit) -> Result<Ss> {
 /// block tried as the reference, keeping the fit whose scalings are closest to the data in
 /// every ratio `dᵢ/dⱼ` (the only thing σ̄(D M D⁻¹) depends on):
 /// `max_ω (max_i e_i(ω) − min_i e_i(ω))`, `e_i = ln|D̂ᵢ(jω)| − ln dᵢ(ω)`, the reference's
-/// `e = 0`.
+/// `e = 0`; a reference other than the performance block (the last) must beat it by the
+/// factor [`tol::MUSYN_REFERENCE_PREFERENCE`].
 fn fit_d_step(
     omega: &[f64],
     d: &[Scalings],
@@ -394,14 +434,95 @@ fn fit_d_step(
             Ok((ratio_error(&fit, &data), fit))
         })
         .collect::<Result<_>>()?;
+    // The performance block (the last) is the preferred reference: other references put
+    // dynamic scalings on the exogenous channels w, z, whose extra states (uncontrollable
+    // from u, unobservable from y) cluster near the weights' slow poles and break the
+    // K-step's assumption checks (distillation, dkit issue #8: stabilizability of (A, B2)
+    // and P21's zeros near the performance weight's pole at −10⁻⁶).
+    let preferred = nblocks - 1;
     let mut best: Option<(f64, DFit)> = None;
-    for (err, fit) in fits {
-        if best.as_ref().is_none_or(|(e, _)| err < *e) {
-            best = Some((err, fit));
+    for (reference, (err, fit)) in fits.into_iter().enumerate().rev() {
+        let score =
+            if reference == preferred { err } else { err / tol::MUSYN_REFERENCE_PREFERENCE };
+        if best.as_ref().is_none_or(|(e, _)| score < *e) {
+            best = Some((score, fit));
         }
     }
     best.map(|b| b.1)
         .ok_or(SynthError::InvalidArgument { what: "structure", detail: "no blocks".into() })
+}
+
+/// The best iteration so far.
+struct Best {
+    controller: Ss,
+    mu_peak: f64,
+    frequency: f64,
+    iteration: usize,
+    /// The scalings fitted from its sweep (`None` when it was the last iteration and no
+    /// fit was needed).
+    fit: Option<DFit>,
+    /// Its μ sweep's optimal scalings per frequency.
+    data: Vec<Scalings>,
+    /// The data its K-step's scalings were fitted to (`None`: D = I).
+    data_used: Option<Vec<Scalings>>,
+}
+
+/// Peak μ of every recorded iteration (`∞` for a failed K-step).
+fn peaks_of(history: &[IterationRecord]) -> Vec<f64> {
+    history.iter().map(|r| r.mu_peak).collect()
+}
+
+/// Whether the best of `peaks` improved by less than `tol_rel` (relative) over the last
+/// [`tol::MUSYN_STALL_WINDOW`] of them.
+fn stalled_peaks(peaks: &[f64], tol_rel: f64) -> bool {
+    let n = peaks.len();
+    n > tol::MUSYN_STALL_WINDOW && {
+        let before =
+            peaks[..n - tol::MUSYN_STALL_WINDOW].iter().copied().fold(f64::INFINITY, f64::min);
+        let now = peaks.iter().copied().fold(f64::INFINITY, f64::min);
+        before - now < tol_rel * before
+    }
+}
+
+/// The damped D-step's data `D_anchor^(1−α) · D_target^α` per frequency, on each diagonal
+/// entry's magnitude (linear in ln|dᵢ|; `None` as anchor is D = I). Only the diagonals'
+/// magnitudes are kept (the fit uses nothing else), and since only the ratios dᵢ/dⱼ matter,
+/// the two data sets may be normalised differently at each frequency: the ratios blend the
+/// same way.
+fn blend(
+    anchor: Option<&[Scalings]>,
+    target: &[Scalings],
+    alpha: f64,
+    s: &BlockStructure,
+) -> Result<Vec<Scalings>> {
+    if let Some(a) = anchor
+        && a.len() != target.len()
+    {
+        return Err(SynthError::InvalidArgument {
+            what: "D scalings",
+            detail: format!("{} anchor scalings for {} frequencies", a.len(), target.len()),
+        });
+    }
+    let mut out = Vec::with_capacity(target.len());
+    for (k, t) in target.iter().enumerate() {
+        let blocks = t
+            .blocks()
+            .iter()
+            .enumerate()
+            .map(|(b, tb)| {
+                Mat::from_fn(tb.nrows(), tb.ncols(), |i, j| {
+                    if i != j {
+                        return faer::c64::new(0.0, 0.0);
+                    }
+                    let la = anchor.map_or(0.0, |a| a[k].blocks()[b][(i, i)].norm().ln());
+                    let lt = tb[(i, i)].norm().ln();
+                    faer::c64::new(((1.0 - alpha) * la + alpha * lt).exp(), 0.0)
+                })
+            })
+            .collect();
+        out.push(Scalings::from_blocks(s, blocks)?);
+    }
+    Ok(out)
 }
 
 /// One K-step and the μ analysis of its controller.
@@ -448,7 +569,7 @@ fn k_step(
         let cl = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
         // Strictly in the left half plane (no margin: the distillation's performance
         // weight keeps a closed-loop pole at −10⁻⁶, stable but "marginal" to `is_stable`).
-        if statespace::analysis::poles(&cl)?.iter().any(|l| !(l.re < 0.0)) {
+        if statespace::analysis::poles(&cl)?.iter().any(|l| l.re.is_nan() || l.re >= 0.0) {
             return Err(SynthError::InvalidArgument {
                 what: "K-step controller",
                 detail: format!("does not stabilize the unscaled closed loop (γ = {})", hinf.gamma),
@@ -539,9 +660,16 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
 
     let mut timing = MusynTiming::default();
     let mut history: Vec<IterationRecord> = Vec::new();
+    // The fitted scalings of the next K-step, the data they were fitted to (`None`: D = I)
+    // and the damping α of the D-step that produced them.
     let mut d: Option<DFit> = None;
-    // Best: (controller, peak, frequency, iteration, D fitted from its sweep).
-    let mut best: Option<(Ss, f64, f64, usize, Option<DFit>)> = None;
+    let mut d_data: Option<Vec<Scalings>> = None;
+    // The iteration whose sweep `d_data` is, undamped (`None`: a blend, or D = I).
+    let mut d_data_from: Option<usize> = None;
+    let mut d_alpha = 1.0_f64;
+    // α of the next restart's blend (1 until an iteration goes wrong).
+    let mut alpha = 1.0_f64;
+    let mut best: Option<Best> = None;
     let mut stop = MusynStop::MaxIterations;
     let mut k_step_failure = None;
     for iteration in 1..=max_iter {
@@ -585,13 +713,79 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
             Ok(sw) => Ok((a.gamma, a.controller, sw, a.k_seconds)),
             Err(e) => Err(e),
         });
-        let (gamma, controller, sweep, k_seconds) = match step_result {
-            Ok(x) => x,
-            Err(e) if best.is_none() => return Err(e),
-            Err(e) => {
-                k_step_failure = Some(e.to_string());
-                stop = MusynStop::KStepFailed;
-                timing.k_step += t0.elapsed().as_secs_f64();
+        let (fit_orders, fit_err) = match &d {
+            Some(d) => (d.orders(), d.max_log_error),
+            None => (vec![0; p.structure.blocks().len()], 0.0),
+        };
+        let (gamma, controller, sweep, k_seconds) = match (step_result, &best) {
+            (Ok(x), _) => x,
+            (Err(e), None) => return Err(e),
+            (Err(e), Some(b)) => {
+                // A failed K-step after the first: recorded, then the D-step restarts from
+                // the best iteration's scalings, damped (unless α is at its floor).
+                let message = e.to_string();
+                let t1 = Instant::now();
+                let k_time = (t1 - t0).as_secs_f64();
+                timing.k_step += k_time;
+                let give_up = iteration == max_iter || alpha <= tol::MUSYN_DAMPING_MIN;
+                let restart = if give_up {
+                    None
+                } else {
+                    alpha = (alpha * tol::MUSYN_DAMPING).max(tol::MUSYN_DAMPING_MIN);
+                    // Back from the failed scalings' data towards the best iteration's; when
+                    // the failed K-step used the best iteration's own data, a shorter step
+                    // from the scalings the best K-step used towards that data.
+                    let data = match &d_data {
+                        Some(used) if d_data_from != Some(b.iteration) => {
+                            blend(Some(&b.data), used, alpha, p.structure)?
+                        }
+                        _ => blend(b.data_used.as_deref(), &b.data, alpha, p.structure)?,
+                    };
+                    Some((fit_d_step(&omega, &data, p.structure, &fit_opts)?, data))
+                };
+                let t2 = Instant::now();
+                timing.fitting += (t2 - t1).as_secs_f64();
+                let record = IterationRecord {
+                    iteration,
+                    gamma: f64::INFINITY,
+                    mu_peak: f64::INFINITY,
+                    mu_peak_frequency: f64::NAN,
+                    fit_orders,
+                    fit_max_log_error: fit_err,
+                    controller_order: 0,
+                    seconds: (t2 - t0).as_secs_f64(),
+                    timing: MusynTiming {
+                        k_step: k_time,
+                        mu_sweep: 0.0,
+                        fitting: (t2 - t1).as_secs_f64(),
+                        reduction: 0.0,
+                        total: (t2 - t0).as_secs_f64(),
+                    },
+                    mu_curve: Vec::new(),
+                    d_fit: d.clone(),
+                    damping: d_alpha,
+                    k_step_failure: Some(message.clone()),
+                };
+                if let Some(cb) = opts.progress {
+                    cb(&record);
+                }
+                history.push(record);
+                match restart {
+                    Some((fit, data)) if !stalled_peaks(&peaks_of(&history), tol_rel) => {
+                        d = Some(fit);
+                        d_data = Some(data);
+                        d_data_from = None;
+                        d_alpha = alpha;
+                        continue;
+                    }
+                    Some(_) => {
+                        stop = MusynStop::NoImprovement;
+                    }
+                    None => {
+                        k_step_failure = Some(message);
+                        stop = MusynStop::KStepFailed;
+                    }
+                }
                 break;
             }
         };
@@ -602,30 +796,32 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
         timing.mu_sweep += (t2 - t1).as_secs_f64();
         let mu_peak = sweep.peak_upper;
 
-        let (fit_orders, fit_err) = match &d {
-            Some(d) => (d.orders(), d.max_log_error),
-            None => (vec![0; p.structure.blocks().len()], 0.0),
-        };
         // Stopping tests that need no new fit.
-        let improved = best.as_ref().is_none_or(|b| mu_peak < b.1);
+        let improved = best.as_ref().is_none_or(|b| mu_peak < b.mu_peak);
+        let worse =
+            best.as_ref().is_some_and(|b| mu_peak > b.mu_peak * (1.0 + tol::MUSYN_RESTART_MARGIN));
         let target = opts.target_mu.is_some_and(|t| mu_peak < t);
-        let stalled = {
-            let mut peaks: Vec<f64> = history.iter().map(|r| r.mu_peak).collect();
+        let stall = {
+            let mut peaks = peaks_of(&history);
             peaks.push(mu_peak);
-            let n = peaks.len();
-            n > tol::MUSYN_STALL_WINDOW && {
-                let before = peaks[..n - tol::MUSYN_STALL_WINDOW]
-                    .iter()
-                    .copied()
-                    .fold(f64::INFINITY, f64::min);
-                let now = peaks.iter().copied().fold(f64::INFINITY, f64::min);
-                before - now < tol_rel * before
-            }
+            stalled_peaks(&peaks, tol_rel)
         };
-        let last = iteration == max_iter || target || stalled;
-        // D-step: fit the scalings of this sweep (also for the best controller's report).
+        let last = iteration == max_iter || target || stall;
+        // D-step: fit the scalings of this sweep (also for the best controller's report);
+        // after a step that went wrong, restart from the best iteration's scalings, damped.
+        let next_alpha = if improved {
+            1.0
+        } else if worse {
+            (alpha * tol::MUSYN_DAMPING).max(tol::MUSYN_DAMPING_MIN)
+        } else {
+            alpha
+        };
+        let data = match &best {
+            Some(b) if worse && !last => blend(Some(&b.data), &sweep.d, next_alpha, p.structure)?,
+            _ => sweep.d.clone(),
+        };
         let new_d = if !last || improved {
-            Some(fit_d_step(&sweep.omega, &sweep.d, p.structure, &fit_opts)?)
+            Some(fit_d_step(&sweep.omega, &data, p.structure, &fit_opts)?)
         } else {
             None
         };
@@ -650,29 +846,50 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
             timing: step,
             mu_curve: sweep.upper.clone(),
             d_fit: d.clone(),
+            damping: d_alpha,
+            k_step_failure: None,
         };
         if let Some(cb) = opts.progress {
             cb(&record);
         }
         history.push(record);
         if improved {
-            best =
-                Some((controller.clone(), mu_peak, sweep.peak_frequency, iteration, new_d.clone()));
+            best = Some(Best {
+                controller: controller.clone(),
+                mu_peak,
+                frequency: sweep.peak_frequency,
+                iteration,
+                fit: new_d.clone(),
+                data: sweep.d.clone(),
+                data_used: d_data.clone(),
+            });
         }
         if target {
             stop = MusynStop::TargetReached;
             break;
         }
-        if stalled {
+        if stall {
             stop = MusynStop::NoImprovement;
             break;
         }
         if last {
             break;
         }
+        alpha = next_alpha;
         d = new_d;
+        d_data = Some(data);
+        d_data_from = if worse { None } else { Some(iteration) };
+        d_alpha = if worse { next_alpha } else { 1.0 };
     }
-    let Some((mut controller, mut mu_peak, mut mu_freq, best_iteration, d_scalings)) = best else {
+    let Some(Best {
+        mut controller,
+        mut mu_peak,
+        frequency: mut mu_freq,
+        iteration: best_iteration,
+        fit: d_scalings,
+        ..
+    }) = best
+    else {
         return Err(SynthError::InvalidArgument {
             what: "max_iter",
             detail: "no iteration ran".into(),
@@ -793,6 +1010,46 @@ mod tests {
             musyn(&prob, &bad),
             Err(SynthError::InvalidArgument { what: "omega", .. })
         ));
+    }
+
+    #[test]
+    fn damped_data_are_geometric_blends_of_the_diagonal_magnitudes() {
+        // A full block (1×1 scaling) and a repeated scalar ×2 (2×2 Hermitian scaling).
+        let s = BlockStructure::from_matlab(&[[1, 1], [2, 0]]).unwrap();
+        let c = |v: f64| faer::c64::new(v, 0.0);
+        let at = |a: f64, b: f64| {
+            let p = Mat::from_fn(2, 2, |i, j| if i == j { c(b) } else { c(0.0) });
+            Scalings::from_blocks(&s, vec![Mat::from_fn(1, 1, |_, _| c(a)), p]).unwrap()
+        };
+        let anchor = vec![at(4.0, 1.0), at(1.0, 2.0)];
+        let target = vec![at(1.0, 1.0), at(9.0, 8.0)];
+        let mag = |x: &Scalings, b: usize, i: usize| x.blocks()[b][(i, i)].norm();
+        for (alpha, want) in [(0.0, [4.0, 1.0, 1.0, 2.0]), (1.0, [1.0, 1.0, 9.0, 8.0])] {
+            let m = blend(Some(&anchor), &target, alpha, &s).unwrap();
+            let got = [mag(&m[0], 0, 0), mag(&m[0], 1, 1), mag(&m[1], 0, 0), mag(&m[1], 1, 1)];
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() <= 1e-12 * w, "α = {alpha}: {got:?} vs {want:?}");
+            }
+        }
+        // Half-way on the log scale: the geometric mean; the identity as anchor.
+        let m = blend(Some(&anchor), &target, 0.5, &s).unwrap();
+        assert!((mag(&m[0], 0, 0) - 2.0).abs() < 1e-12 && (mag(&m[1], 1, 1) - 4.0).abs() < 1e-12);
+        assert_eq!(m[1].blocks()[1][(0, 1)].norm(), 0.0);
+        let m = blend(None, &target, 0.5, &s).unwrap();
+        assert!((mag(&m[1], 0, 0) - 3.0).abs() < 1e-12);
+        // Anchor and target for different grids: an error with the sizes.
+        let e = blend(Some(&anchor[..1]), &target, 0.5, &s).unwrap_err();
+        assert!(e.to_string().contains("1 anchor scalings for 2 frequencies"), "{e}");
+    }
+
+    #[test]
+    fn failed_iterations_count_as_no_improvement_in_the_stall_window() {
+        let inf = f64::INFINITY;
+        assert!(!stalled_peaks(&[2.0, 1.5, 1.2], 1e-3));
+        assert!(!stalled_peaks(&[2.0, 1.5, inf, 1.2], 1e-3));
+        assert!(stalled_peaks(&[2.0, 1.5, inf, inf, 1.6], 1e-3));
+        assert!(stalled_peaks(&[2.0, inf, inf, inf], 1e-3));
+        assert!(!stalled_peaks(&[2.0, inf, inf, 1.0], 1e-3));
     }
 
     #[test]

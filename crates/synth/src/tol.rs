@@ -209,7 +209,7 @@ pub const MUSYN_DAMPING: f64 = 0.5;
 pub const MUSYN_DAMPING_MIN: f64 = 0.125;
 
 /// `musyn`'s D-step normalises the scalings by the performance block's (the last block's
-/// D = 1, as μ-Tools and MATLAB's `dksyn` do) unless normalising by another block fits the
+/// D = 1, the usual normalisation of D-K iteration) unless normalising by another block fits the
 /// ratios dᵢ/dⱼ better by more than this factor: that reference's ratio error must be below
 /// `MUSYN_REFERENCE_PREFERENCE` times the performance block's. Dynamic scalings on the
 /// performance channels add states that only the exogenous signals reach; next to a
@@ -217,3 +217,34 @@ pub const MUSYN_DAMPING_MIN: f64 = 0.125;
 /// distillation example, dkit issue #8). A factor 2 keeps the better-fitting reference
 /// where it clearly is better (the robot joint's iterations used the Δ_m block).
 pub const MUSYN_REFERENCE_PREFERENCE: f64 = 0.5;
+
+/// Maximum number of sweeps of the state balancing of the LMI method (`hinf_lmi`): each
+/// sweep changes a scale by a power of 2 only when it brings a row and column norm ratio
+/// nearer 1, so the iteration converges in a few sweeps; the limit only guards the loop.
+pub const LMI_BALANCE_SWEEPS: usize = 30;
+
+/// Largest state scale factor `2^40 ≈ 10¹²` (and smallest, its inverse) of the LMI method's
+/// state balancing: keeps `D` (and `R = D R_s D`) representable with room to spare when a
+/// state row or column is nearly zero.
+pub const LMI_BALANCE_MAX_SCALE: f64 = 1_099_511_627_776.0;
+
+/// Relative accuracy of the closed-loop `‖F_l(P, K)‖∞` that certifies an LMI controller
+/// built from a stalled SDP (`hinf_lmi`): the controller is accepted iff the computed norm
+/// (to this relative accuracy, Bruinsma–Steinbuch) is `≤ γ`.
+pub const LMI_NORM_CHECK: f64 = 1e-8;
+
+/// Factor by which the LMI method raises γ while it is at its floor
+/// ([`LMI_GAMMA_FLOOR`], an optimum at zero): there the SDPs are singular, and any larger γ
+/// is as good, so γ grows by decades instead of by the tolerance.
+pub const LMI_ZERO_GAMMA_GROWTH: f64 = 10.0;
+
+/// Maximum number of recentring rounds of the LMI method (`hinf_lmi`): while the
+/// γ-minimisation stalls or its `R`/`S` reach [`LMI_BOUND_ACTIVE`] of the bound, the plant is
+/// moved to the coordinates in which that point's `R = S` is diagonal and the SDP is solved
+/// again. Each round is one SDP; two or three suffice when the LMI solutions span many
+/// orders of magnitude.
+pub const LMI_RECENTER_ROUNDS: usize = 3;
+
+/// The bound `R, S ⪯ bound·I` of the LMI method counts as active (it limits γ) when the
+/// largest eigenvalue of `R` or `S` reaches this fraction of it.
+pub const LMI_BOUND_ACTIVE: f64 = 0.5;

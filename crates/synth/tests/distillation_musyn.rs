@@ -97,12 +97,20 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
             lines.borrow()
         );
     }
-    // ≤ 1.00 within ten iterations (MATLAB ends near 0.9975; measured: 0.9994 at iteration
-    // 4, and 0.9952 at iteration 6 without the target). Never below the μ-optimal floor
+    // ≤ 1.00 within ten iterations (MATLAB ends near 0.9975). Measured: 1.1793, 1.0262,
+    // 1.0192, 1.0141, 1.0105, 1.0056, 1.0034, 1.0016, 1.0005, 0.9993 (the performance
+    // block as the D-step's reference; with a Δ block as reference, K-steps 6 and 8
+    // failed hinfsyn's assumption checks, and damped restarts got to 1.0053 only). An
+    // earlier μ upper bound gave 0.9994 at iteration 4. Never below the μ-optimal floor
     // 0.974 (that would be a wrong μ bound).
     assert!(sol.mu_peak <= 1.0, "best peak μ {} after {:?}", sol.mu_peak, lines.borrow());
     assert!(sol.history.len() <= 10);
     assert!(sol.mu_peak >= 0.974 * 0.995, "{}", sol.mu_peak);
+    // Each K-step's γ (the scaled loop's H∞ norm, over all frequencies) stays close to its
+    // μ on the grid: the fitted D's do not misbehave off the grid.
+    for r in sol.history.iter().skip(1).filter(|r| r.k_step_failure.is_none()) {
+        assert!(r.gamma <= 1.1 * r.mu_peak, "{:?}", lines.borrow());
+    }
     // The kept controller is never worse than the first iteration's.
     assert!(sol.mu_peak <= peaks[0]);
     assert!(is_stable(&sol.closed_loop).unwrap());

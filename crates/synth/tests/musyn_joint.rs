@@ -127,12 +127,14 @@ fn nominal_hinf_design_violates_robust_performance() {
     assert!(mu_hinf > 1.0, "H∞ controller: robust-performance μ = {mu_hinf}");
 }
 
-/// Measured (fit order 2, 51 frequencies on 10⁻² … 10³ rad/s): peak μ per iteration
-/// 2.354, 1.809, 1.121, 1.016, 0.953, 1.006, 0.955, 1.387 (stop: no improvement), best
-/// 0.953 at iteration 5; the 4th-order Hankel-norm reduction of that 20-state controller
-/// has μ = 0.958. 4.5 s in all (K-steps 1.0 s, μ sweeps 0.04 s, fits 3.4 s, reduction
-/// 0.03 s; opt-level 1, loaded 2-core machine). Another run, before concurrent changes to
-/// the μ sweep, gave 0.984 at iteration 4: late iterations are sensitive to the D data.
+/// Measured (fit order 2, 51 frequencies on 10⁻² … 10³ rad/s), with the fits kept near
+/// the end data beyond the grid and the performance block as the D-step's reference:
+/// peak μ per iteration 2.354, 1.205, 0.983, 0.953, 0.9525, 0.9525, 0.9525 (γ within 1 %
+/// of μ in every iteration; stop: no improvement), best 0.9525 at iteration 5; the
+/// 4th-order Hankel-norm reduction of that 16-state controller has μ = 0.957. Before
+/// (fits free to drift by 10× beyond the grid): 2.354, 1.809, 1.121, 1.016, 0.953, 1.006,
+/// 0.955, 1.387 with γ = 3.47 at iteration 2 and 2.78 at iteration 8: the scaled plant's
+/// H∞ norm peaked off the grid (1.94 at 10⁷ rad/s against 0.98 on it).
 #[test]
 fn joint_dk_iteration_reaches_robust_performance_and_survives_reduction() {
     let p = joint_plant();
@@ -167,6 +169,32 @@ fn joint_dk_iteration_reaches_robust_performance_and_survives_reduction() {
     let best_full = peaks.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(best_full < 1.0, "{peaks:?} ({:?})", sol.stop);
     assert!(sol.mu_peak <= peaks[0]);
+    // Off-grid behaviour of the fits (issue #8, item 6): each K-step's γ bounds the scaled
+    // loop's H∞ norm over all frequencies, μ is its structured value on the grid; with
+    // fits that stay near the data beyond the grid the two stay close.
+    for r in sol.history.iter().skip(1).filter(|r| r.k_step_failure.is_none()) {
+        assert!(
+            r.gamma <= 1.1 * r.mu_peak,
+            "iteration {}: γ {} vs μ {}",
+            r.iteration,
+            r.gamma,
+            r.mu_peak
+        );
+    }
+    // A damped D-step only follows an iteration worse than the best by the restart margin,
+    // or a failed K-step.
+    for k in 1..sol.history.len() {
+        if sol.history[k].damping < 1.0 {
+            let prev = &sol.history[k - 1];
+            let best_before = peaks[..k - 1].iter().copied().fold(f64::INFINITY, f64::min);
+            assert!(
+                prev.k_step_failure.is_some()
+                    || prev.mu_peak > best_before * (1.0 + synth::tol::MUSYN_RESTART_MARGIN),
+                "{:?}",
+                sol.history.iter().map(ToString::to_string).collect::<Vec<_>>()
+            );
+        }
+    }
 
     // The 4th-order Hankel-norm reduction keeps μ < 1.
     let red = sol.reduction.as_ref().expect("reduction requested");

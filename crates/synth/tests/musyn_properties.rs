@@ -52,6 +52,17 @@ proptest! {
         prop_assert!(sol.mu_peak <= first, "final {} above first {first}", sol.mu_peak);
         prop_assert!(is_stable(&sol.closed_loop).unwrap());
         let w = logspace(-2.0, 2.0, 17);
+        // The best iteration is the one reported, and a failed K-step leaves no curve.
+        let best = sol.history.iter().map(|r| r.mu_peak).fold(f64::INFINITY, f64::min);
+        prop_assert_eq!(sol.history[sol.best_iteration - 1].mu_peak, best);
+        for r in &sol.history {
+            prop_assert!(r.damping > 0.0 && r.damping <= 1.0);
+            if r.k_step_failure.is_some() {
+                prop_assert!(r.mu_peak.is_infinite() && r.mu_curve.is_empty());
+            } else {
+                prop_assert_eq!(r.mu_curve.len(), w.len());
+            }
+        }
         for r in &sol.history[1..] {
             let d = r.d_fit.as_ref().expect("every K-step after the first uses fitted scalings");
             prop_assert_eq!(d.orders(), r.fit_orders.clone());

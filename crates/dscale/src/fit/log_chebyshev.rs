@@ -66,8 +66,13 @@ pub(crate) struct Problem {
     points: Vec<Point>,
     /// Number of sample points (the first ones of `points`).
     samples: usize,
-    /// Band of the range points, `[min y / FIT_RANGE_SLACK, max y · FIT_RANGE_SLACK]`.
+    /// Band of the range points inside the data's x range,
+    /// `[min y / FIT_RANGE_SLACK, max y · FIT_RANGE_SLACK]`.
     y_range: (f64, f64),
+    /// Scaled x of the first and last samples, and the bands of the range points below and
+    /// above them: the end samples' y widened by [`tol::FIT_OFFGRID_SLACK`] (and kept inside
+    /// `y_range`).
+    ends: (f64, f64, (f64, f64), (f64, f64)),
 }
 
 /// One LP's answer: ascending coefficients of N and M and the optimal excess s.
@@ -127,6 +132,16 @@ impl Problem {
         let samples = points.len();
         let xmin = x.iter().copied().fold(f64::INFINITY, f64::min);
         let xmax = x.iter().copied().fold(0.0_f64, f64::max);
+        // Off the grid, |D|² stays near the end samples (not merely inside the data's range):
+        // a D that drifts beyond the grid makes the scaled plant's H∞ norm, which the next
+        // K-step minimises, peak where μ was never computed.
+        let at =
+            |target: f64| x.iter().zip(y).find(|(xk, _)| **xk == target).map_or(1.0, |(_, yk)| *yk);
+        let end_band = |ye: f64| {
+            ((ye / tol::FIT_OFFGRID_SLACK).max(lo), (ye * tol::FIT_OFFGRID_SLACK).min(hi))
+        };
+        let ends = (xmin, xmax, end_band(at(xmin)), end_band(at(xmax)));
+        let mut problem = Problem { points: Vec::new(), samples, y_range: (lo, hi), ends };
         // Range grid in ω (= √x): from FIT_RANGE_DECADES below to as many above the data.
         let (wlo, whi) = (xmin.sqrt().log10() - tol::FIT_RANGE_DECADES, {
             xmax.sqrt().log10() + tol::FIT_RANGE_DECADES
@@ -134,11 +149,26 @@ impl Problem {
         let n = ((whi - wlo) * tol::FIT_RANGE_POINTS_PER_DECADE as f64).ceil() as usize + 1;
         for i in 0..n {
             let w = 10f64.powf(wlo + (whi - wlo) * i as f64 / (n - 1).max(1) as f64);
-            points.push(Point { x: w * w, lo, hi });
+            points.push(problem.range_point(w * w));
         }
-        points.push(Point { x: 0.0, lo, hi });
-        points.push(Point { x: f64::INFINITY, lo, hi });
-        Problem { points, samples, y_range: (lo, hi) }
+        points.push(problem.range_point(0.0));
+        points.push(problem.range_point(f64::INFINITY));
+        problem.points = points;
+        problem
+    }
+
+    /// A range point at scaled x with its band: the data's range between the end samples,
+    /// the nearer end sample's band outside them.
+    fn range_point(&self, x: f64) -> Point {
+        let (xmin, xmax, below, above) = self.ends;
+        let (lo, hi) = if x < xmin {
+            below
+        } else if x > xmax {
+            above
+        } else {
+            self.y_range
+        };
+        Point { x, lo, hi }
     }
 
     /// The error of (N, M) on the samples and the excess over the band on the range points,
@@ -340,7 +370,7 @@ impl Problem {
                 }
                 cuts_left -= 1;
                 for x in cuts {
-                    self.points.push(Point { x, lo: self.y_range.0, hi: self.y_range.1 });
+                    self.points.push(self.range_point(x));
                 }
                 continue;
             }

@@ -15,9 +15,9 @@ use statespace::Ss;
 use crate::eval::{CallArgs, Failure, Value};
 use crate::report::{
     GammaTest, H2Result, HinfResult, HsvResult, JobResult, LyapunovResult, MuResult,
-    MusynIteration, MusynResult, MusynTimingData, PerturbedStep, PolesResult, ReductionResult,
-    RiccatiResult, RobPerfResult, RobStabResult, SigmaCurve, SynthesisResult, SystemData,
-    TimeResult, WorstData, complex, matrix,
+    MusynIteration, MusynReductionData, MusynResult, MusynTimingData, PerturbedStep, PolesResult,
+    ReductionResult, RiccatiResult, RobPerfResult, RobStabResult, SigmaCurve, SynthesisResult,
+    SystemData, TimeResult, WorstData, complex, matrix,
 };
 use crate::tol;
 
@@ -384,6 +384,14 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
                     seconds: h.seconds,
                     omega: sol.omega.clone(),
                     mu: h.mu_curve.clone(),
+                    timing: MusynTimingData {
+                        k_step: h.timing.k_step,
+                        mu_sweep: h.timing.mu_sweep,
+                        fitting: h.timing.fitting,
+                        total: h.timing.total,
+                    },
+                    k_step_failure: h.k_step_failure.clone(),
+                    damping: h.damping,
                 })
                 .collect(),
             best_iteration: sol.best_iteration,
@@ -397,6 +405,15 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
                 k_step: sol.timing.k_step,
                 mu_sweep: sol.timing.mu_sweep,
                 fitting: sol.timing.fitting,
+                total: sol.timing.total,
+            }),
+            k_step_failure: sol.k_step_failure.clone(),
+            reduction: sol.reduction.as_ref().map(|r| MusynReductionData {
+                order: r.order,
+                mu_peak: r.mu_peak,
+                stable: r.stable,
+                accepted: r.accepted,
+                failure: r.failure.clone(),
             }),
         }),
         value: Value::Ss(sol.controller),

@@ -170,11 +170,21 @@ pub struct MusynIteration {
     pub seconds: f64,
     /// Frequencies of the iteration's μ curve (rad/s; the solution's grid).
     pub omega: Vec<f64>,
-    /// μ upper bound of the iteration's closed loop on `omega`.
+    /// μ upper bound of the iteration's closed loop on `omega` (empty when the K-step
+    /// failed).
     pub mu: Vec<f64>,
+    /// Seconds of this iteration per step (`total` = `seconds`).
+    pub timing: MusynTimingData,
+    /// Why the iteration's K-step failed (`null` when it succeeded; `gamma`, `mu_peak`
+    /// and `mu_peak_frequency` are then `null`).
+    pub k_step_failure: Option<String>,
+    /// Damping α of the D-step that gave this K-step's scalings (1: plain D-K update;
+    /// below 1: restarted from the best iteration's scalings).
+    pub damping: f64,
 }
 
-/// Seconds spent in each step of a D-K iteration, summed over the iterations.
+/// Seconds spent in each step of D-K iteration: one iteration's, or summed over the
+/// iterations.
 #[derive(Clone, Debug, Serialize)]
 pub struct MusynTimingData {
     /// Scaled plants and H∞ syntheses.
@@ -183,6 +193,23 @@ pub struct MusynTimingData {
     pub mu_sweep: f64,
     /// D-scale fits.
     pub fitting: f64,
+    /// Everything (for the whole synthesis: including the final reduction).
+    pub total: f64,
+}
+
+/// The final controller reduction of `musyn`.
+#[derive(Clone, Debug, Serialize)]
+pub struct MusynReductionData {
+    /// Order requested (or reached).
+    pub order: usize,
+    /// Peak μ with the reduced controller (`null` when its loop is unstable or it failed).
+    pub mu_peak: f64,
+    /// Whether the reduced loop is stable.
+    pub stable: bool,
+    /// Whether the reduced controller was kept.
+    pub accepted: bool,
+    /// Why the reduction failed (`null` when it ran).
+    pub failure: Option<String>,
 }
 
 /// `musyn`.
@@ -215,6 +242,10 @@ pub struct MusynResult {
     pub mu_curve: Vec<f64>,
     /// Seconds per step, as the synthesis reports them.
     pub timing: Option<MusynTimingData>,
+    /// The error of the K-step that ended the iteration (`stop` = `KStepFailed`).
+    pub k_step_failure: Option<String>,
+    /// The final reduction (`null` when none was requested).
+    pub reduction: Option<MusynReductionData>,
 }
 
 /// `hinfnorm`.
