@@ -16,8 +16,7 @@
 //! regular elements are padded to 8 bytes. A variable is an `miMATRIX` element holding array
 //! flags (class), dimensions, name, and the real (then imaginary) part in any numeric storage
 //! type, column-major. `miCOMPRESSED` elements (zlib streams holding one `miMATRIX`, written by
-//! MATLAB ≥ 7 by default) are not supported yet: such a file gets a clear error asking to save
-//! with `-v6`.
+//! MATLAB ≥ 7 by default) are inflated (flate2) and decoded the same way.
 //! Only 2-D real numeric arrays can be loaded (double, single and integer classes; sparse,
 //! cell, struct and char arrays are rejected with their class named).
 
@@ -166,7 +165,9 @@ impl<'a> Reader<'a> {
         }
         let n = self.u32()? as usize;
         let data = self.take(n)?;
-        let pad = (8 - n % 8) % 8;
+        // Regular elements are padded to 8 bytes; compressed ones are not (MATLAB and SciPy
+        // write the next tag right after the zlib stream).
+        let pad = if first == MI_COMPRESSED { 0 } else { (8 - n % 8) % 8 };
         if self.pos + pad <= self.bytes.len() {
             self.pos += pad;
         }
@@ -202,11 +203,76 @@ fn numbers(ty: u32, data: &[u8], big: bool) -> Result<Vec<f64>, String> {
     })
 }
 
+/// Largest decompressed size of one `miCOMPRESSED` element (1 GiB): a guard against a
+/// corrupt or hostile zlib stream ("zip bomb"), far above any matrix a design file loads.
+const MAX_INFLATED_BYTES: u64 = 1 << 30;
+
+/// Inflates one `miCOMPRESSED` element (a zlib stream holding one data element).
+fn inflate(data: &[u8]) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let mut out = Vec::new();
+    flate2::read::ZlibDecoder::new(data)
+        .take(MAX_INFLATED_BYTES + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| format!("corrupt .mat file: a compressed element does not inflate ({e})"))?;
+    if out.len() as u64 > MAX_INFLATED_BYTES {
+        return Err(format!(
+            "a compressed element of the .mat file inflates to more than {MAX_INFLATED_BYTES} bytes"
+        ));
+    }
+    Ok(out)
+}
+
+/// Decodes one `miMATRIX` element's data: `Ok(Ok(matrix))` when it is variable `var`,
+/// `Ok(Err(name))` with its name when it is another variable.
+fn matrix_element(data: &[u8], var: &str, big: bool) -> Result<Result<Mat<f64>, String>, String> {
+    let mut m = Reader { bytes: data, pos: 0, big };
+    let (_, flags) = m.element()?;
+    if flags.len() < 8 {
+        return Err("corrupt .mat file: short array flags".into());
+    }
+    let mut fr = Reader { bytes: flags, pos: 0, big };
+    let f0 = fr.u32()?;
+    let class = f0 & 0xff;
+    let complex = f0 & 0x0800 != 0;
+    let (_, dims) = m.element()?;
+    let dims: Vec<i64> = numbers(MI_INT32, dims, big)?.into_iter().map(|x| x as i64).collect();
+    let (_, name) = m.element()?;
+    let name = String::from_utf8_lossy(name).into_owned();
+    if name != var {
+        return Ok(Err(name));
+    }
+    if !(6..=15).contains(&class) {
+        return Err(format!("`{var}` is a {} array, not a numeric matrix", class_name(class)));
+    }
+    if complex {
+        return Err(format!("`{var}` is complex; `load` reads real matrices"));
+    }
+    if dims.len() != 2 {
+        return Err(format!("`{var}` has {} dimensions; `load` reads 2-D matrices", dims.len()));
+    }
+    let (rows, cols) = (dims[0].max(0) as usize, dims[1].max(0) as usize);
+    let (ty, re) = m.element()?;
+    let vals = numbers(ty, re, big)?;
+    if Some(vals.len()) != rows.checked_mul(cols) {
+        return Err(format!(
+            "corrupt .mat file: `{var}` is {rows}×{cols} but holds {} values",
+            vals.len()
+        ));
+    }
+    // Column-major storage.
+    Ok(Ok(Mat::from_fn(rows, cols, |i, j| vals[j * rows + i])))
+}
+
 /// Reads variable `var` of a MATLAB v5 `.mat` file as a real matrix.
 ///
+/// Uncompressed (`-v6`) and compressed (MATLAB ≥ 7's default, `miCOMPRESSED`) variables are
+/// both read; a compressed element is inflated and its inner `miMATRIX` decoded the same way.
+///
 /// # Errors
-/// A message when the file is not a v5 MAT-file, is truncated, holds no variable `var`
-/// (the variables present are listed), or `var` is not a 2-D real numeric array.
+/// A message when the file is not a v5 MAT-file, is truncated or a compressed element is
+/// corrupt, holds no variable `var` (the variables present are listed), or `var` is not a
+/// 2-D real numeric array.
 pub fn read_mat(bytes: &[u8], var: &str) -> Result<Mat<f64>, String> {
     if bytes.len() < 128 {
         return Err("not a MATLAB v5 .mat file (shorter than its 128-byte header)".into());
@@ -225,57 +291,25 @@ pub fn read_mat(bytes: &[u8], var: &str) -> Result<Mat<f64>, String> {
     let mut names = Vec::new();
     while r.pos + 8 <= bytes.len() {
         let (ty, data) = r.element()?;
-        if ty == MI_COMPRESSED {
-            return Err(format!(
-                "`{var}`: compressed .mat files are not supported yet; save with `save(file, '{var}', '-v6')`"
-            ));
+        let found = match ty {
+            MI_MATRIX => matrix_element(data, var, big)?,
+            MI_COMPRESSED => {
+                let inner = inflate(data)?;
+                let mut ir = Reader { bytes: &inner, pos: 0, big };
+                match ir.element()? {
+                    (MI_MATRIX, d) => matrix_element(d, var, big)?,
+                    _ => continue,
+                }
+            }
+            _ => continue,
+        };
+        match found {
+            Ok(m) => return Ok(m),
+            Err(name) => names.push(name),
         }
-        if ty != MI_MATRIX {
-            continue;
-        }
-        let mut m = Reader { bytes: data, pos: 0, big };
-        let (_, flags) = m.element()?;
-        if flags.len() < 8 {
-            return Err("corrupt .mat file: short array flags".into());
-        }
-        let mut fr = Reader { bytes: flags, pos: 0, big };
-        let f0 = fr.u32()?;
-        let class = f0 & 0xff;
-        let complex = f0 & 0x0800 != 0;
-        let (_, dims) = m.element()?;
-        let dims: Vec<i64> = numbers(MI_INT32, dims, big)?.into_iter().map(|x| x as i64).collect();
-        let (_, name) = m.element()?;
-        let name = String::from_utf8_lossy(name).into_owned();
-        if name != var {
-            names.push(name);
-            continue;
-        }
-        if !(6..=15).contains(&class) {
-            return Err(format!("`{var}` is a {} array, not a numeric matrix", class_name(class)));
-        }
-        if complex {
-            return Err(format!("`{var}` is complex; `load` reads real matrices"));
-        }
-        if dims.len() != 2 {
-            return Err(format!(
-                "`{var}` has {} dimensions; `load` reads 2-D matrices",
-                dims.len()
-            ));
-        }
-        let (rows, cols) = (dims[0].max(0) as usize, dims[1].max(0) as usize);
-        let (ty, re) = m.element()?;
-        let vals = numbers(ty, re, big)?;
-        if vals.len() != rows * cols {
-            return Err(format!(
-                "corrupt .mat file: `{var}` is {rows}×{cols} but holds {} values",
-                vals.len()
-            ));
-        }
-        // Column-major storage.
-        return Ok(Mat::from_fn(rows, cols, |i, j| vals[j * rows + i]));
     }
     Err(if names.is_empty() {
-        format!("no variable `{var}` in the .mat file (it holds no uncompressed matrices)")
+        format!("no variable `{var}` in the .mat file (it holds no matrices)")
     } else {
         format!("no variable `{var}` in the .mat file; it holds: {}", names.join(", "))
     })
@@ -340,6 +374,49 @@ mod tests {
         assert_eq!(e, "no variable `C` in the .mat file; it holds: B, A");
         assert!(read_mat(&bytes[..100], "A").unwrap_err().contains("128-byte header"));
         assert!(read_mat(&bytes[..190], "A").unwrap_err().contains("truncated"));
+    }
+
+    /// Wraps each `miMATRIX` element after the header in an `miCOMPRESSED` zlib stream, as
+    /// MATLAB ≥ 7 writes them.
+    fn compress_elements(v5: &[u8]) -> Vec<u8> {
+        use flate2::{Compression, write::ZlibEncoder};
+        use std::io::Write;
+        let mut out = v5[..128].to_vec();
+        let mut pos = 128;
+        while pos + 8 <= v5.len() {
+            let n = u32::from_le_bytes([v5[pos + 4], v5[pos + 5], v5[pos + 6], v5[pos + 7]]);
+            let end = pos + 8 + n as usize;
+            let mut z = ZlibEncoder::new(Vec::new(), Compression::default());
+            z.write_all(&v5[pos..end]).unwrap();
+            let data = z.finish().unwrap();
+            out.extend_from_slice(&MI_COMPRESSED.to_le_bytes());
+            out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+            out.extend_from_slice(&data);
+            pos = end + (8 - n as usize % 8) % 8;
+        }
+        out
+    }
+
+    #[test]
+    fn compressed_mat_round_trip_and_messages() {
+        let a = Mat::from_fn(3, 2, |i, j| (i as f64 - 0.25) * (j as f64 + 1.5));
+        let b = Mat::from_fn(1, 4, |_, j| j as f64);
+        let bytes = compress_elements(&write_mat(&[("B", &b), ("A", &a)]));
+        assert!(bytes.len() > 136 && bytes[128..132] == MI_COMPRESSED.to_le_bytes());
+        let got = read_mat(&bytes, "A").unwrap();
+        testkit::approx::assert_mat_close(got.as_ref(), a.as_ref(), 0.0, 0.0);
+        assert_eq!(read_mat(&bytes, "B").unwrap()[(0, 3)], 3.0);
+        assert_eq!(
+            read_mat(&bytes, "C").unwrap_err(),
+            "no variable `C` in the .mat file; it holds: B, A"
+        );
+        // A damaged zlib stream is an error, never a panic or a wrong matrix.
+        let mut bad = bytes.clone();
+        for x in &mut bad[140..150] {
+            *x ^= 0x5a;
+        }
+        let e = read_mat(&bad, "A").unwrap_err();
+        assert!(e.contains("corrupt") || e.contains("truncated"), "{e}");
     }
 
     #[test]
