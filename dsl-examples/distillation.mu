@@ -27,6 +27,6 @@ interconnect P {
   output v1 = -e1
   output v2 = -e2
 }
-design K  = musyn(P, nmeas: 2, ncon: 2, max_iter: 10, omega: [1e-3, 1e3, 61])
+design K  = musyn(P, nmeas: 2, ncon: 2, max_iter: 10, omega: [1e-3, 1e3, 61], tol: 1e-6, target: 1)
 let rp = robperf(lft(P, K), omega: [1e-3, 1e3, 61])
 let pk = poles(lft(P, K))

@@ -103,9 +103,8 @@ fn run(out: &str) -> Result<(), String> {
     let mut rng = Rng(12);
     let (re, im) = (rng.mat(12, 12), rng.mat(12, 12));
     let m12 = Mat::from_fn(12, 12, |i, j| c64::new(re[(i, j)], im[(i, j)]));
-    let (t_mussv, b12) = time(20, || {
-        mussv(m12.as_ref(), &s, &MussvOptions::default()).map_err(|e| e.to_string())
-    })?;
+    let (t_mussv, b12) =
+        time(20, || mussv(m12.as_ref(), &s, &MussvOptions::default()).map_err(|e| e.to_string()))?;
     let (t_lmi12, l12) = time(3, || {
         upper_bound_lmi(m12.as_ref(), &s, &LmiOptions::default()).map_err(|e| e.to_string())
     })?;
@@ -113,9 +112,8 @@ fn run(out: &str) -> Result<(), String> {
     let sys = system(&mut rng)?;
     let omega = logspace(-2.0, 2.0, 1000);
     let opts = SweepOptions::default();
-    let (t_sweep, sweep) = time(5, || {
-        mussv_system(&sys, &s, Some(&omega), &opts).map_err(|e| e.to_string())
-    })?;
+    let (t_sweep, sweep) =
+        time(5, || mussv_system(&sys, &s, Some(&omega), &opts).map_err(|e| e.to_string()))?;
 
     // Accuracy against the LMI optimum on a subsample of the grid and at the peak.
     let hr = HessenbergRealization::new(&sys).map_err(|e| e.to_string())?;
@@ -128,8 +126,8 @@ fn run(out: &str) -> Result<(), String> {
         let k = sweep.omega.iter().position(|x| *x == w).ok_or("sample point not in sweep")?;
         let m = hr.evaluate(c64::new(0.0, w)).map_err(|e| e.to_string())?;
         let t0 = Instant::now();
-        let lmi = upper_bound_lmi(m.as_ref(), &s, &LmiOptions::default())
-            .map_err(|e| e.to_string())?;
+        let lmi =
+            upper_bound_lmi(m.as_ref(), &s, &LmiOptions::default()).map_err(|e| e.to_string())?;
         lmi_times.push(t0.elapsed().as_secs_f64());
         let rel = (sweep.upper[k] - lmi.bound) / lmi.bound;
         worst_rel = worst_rel.max(rel.abs());

@@ -210,7 +210,8 @@ fn hinf_riccati(
     }
     let mut q = c.transpose() * &inner * c;
     symmetrize(&mut q);
-    let prob = CareProblem { a: ax.as_ref(), b: bs.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
+    let prob =
+        CareProblem { a: ax.as_ref(), b: bs.as_ref(), q: q.as_ref(), r: r.as_ref(), s: None };
     match care(&prob, opts) {
         Ok(sol) => {
             // Imaginary-axis eigenvalues of the H∞ Hamiltonian are defective where they
