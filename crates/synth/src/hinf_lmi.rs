@@ -24,13 +24,28 @@
 //! R. E. Skelton, *Automatica* 30(8) (1994); clarabel: P. Goulart, Y. Chen (2024),
 //! arXiv:2405.12762.
 //!
+//! Conditioning (issue #4): before the LMIs are formed the plant's states are balanced
+//! (diagonal powers of 2 evening out the state rows and columns of `[[A, B], [C, 0]]`, after
+//! SLICOT `TB01ID`). While the γ-minimisation stalls or its `R`, `S` press against the bound
+//! `R, S ⪯ bound·I`, the plant is moved to the state coordinates in which that point's `R`
+//! and `S` are equal and diagonal (the contragredient transformation of balanced
+//! truncation, B. C. Moore, *IEEE TAC* 26 (1981) 17–32, with `R`, `S` as the Gramians) and
+//! the SDP is solved again: the LMI solutions near the optimum then span fewer orders of
+//! magnitude. γ is a variable of the γ-minimisation (the LMIs are affine in it); bisection
+//! on the strictness SDP is only the fallback when that SDP returns no usable point.
+//!
 //! Robustness: no SDP status is trusted or rejected on its own. Every certificate is
 //! verified on the returned point — the smallest cone eigenvalue of the slack `b − Az`
 //! ([`Sdp::min_slack`]) gives the strictness the point actually achieves — so stalled solves
 //! (`InsufficientProgress`, `AlmostSolved`) whose points are good are used, and "solved" ones
 //! whose points are not are not. The strictness variables are bounded on both sides
-//! (`−γ ≤ t ≤ γ`), which keeps clarabel from stalling far from the feasible set. When the
-//! γ-minimisation itself fails, γ is bisected on the verified strictness SDP instead.
+//! (`−γ ≤ t ≤ γ`), which keeps clarabel from stalling far from the feasible set. A point of
+//! a stalled solve that still defines a positive definite `X_cl` is used too, but its
+//! controller is only returned after the closed loop itself is certified: stable and
+//! `‖F_l(P, K)‖∞ ≤ γ` by `statespace::norm::hinfnorm` (every returned closed loop is checked
+//! for stability). A stalled γ-minimisation whose point violates the LMIs gives γ only as a
+//! starting hint (then `gamma_lower` is 0); when it gives no point at all, γ is bisected on
+//! the verified strictness SDP instead.
 //!
 //! Architecture note: this module uses clarabel directly, which breaks the invariant "only
 //! `dscale` depends on clarabel". `dscale`'s `lmi::builder::SdpBuilder` is the same
@@ -431,6 +446,67 @@ impl GaLmis<'_> {
     }
 }
 
+impl GaLmis<'_> {
+    /// The LMI data of `p`: the null-space bases `N_R`, `N_S`.
+    fn new(p: &Parts) -> Result<GaLmis<'_>> {
+        let nr = null_space(hcat(p.b2.transpose(), p.d12.transpose()).as_ref())?;
+        let ns = null_space(hcat(p.c2.as_ref(), p.d21.as_ref()).as_ref())?;
+        Ok(GaLmis { p, nr, ns })
+    }
+}
+
+/// The γ-minimisation SDP `min γ` s.t. the three LMIs and `R, S ⪯ bound·I`, and its
+/// result (the SDP is returned to verify the point with [`Sdp::min_slack`]).
+fn gamma_min(lmis: &GaLmis<'_>, bound: f64) -> Result<(Sdp, SdpResult)> {
+    let nsym = lmis.nsym();
+    let mut sdp = Sdp::new(2 * nsym + 1);
+    lmis.build(&mut sdp, None, None, 0.0, bound);
+    sdp.add_nonnegative(&[(2 * nsym, 1.0)], 0.0);
+    let mut q = vec![0.0; 2 * nsym + 1];
+    q[2 * nsym] = 1.0;
+    let res = sdp.solve(&q)?;
+    Ok((sdp, res))
+}
+
+/// The contragredient transformation of a pair `R, S ≻ 0` (as in balanced truncation, with
+/// `R`, `S` in the roles of the controllability and observability Gramians): `T` with
+/// `T⁻¹ R T⁻ᵀ = Tᵀ S T = Σ = diag(σ)`, `σ² = eig(RS)`. With `R = LLᵀ` and
+/// `LᵀSL = UΣ²Uᵀ`, `T = LUΣ^{-1/2}` and `T⁻¹ = Σ^{1/2}UᵀL⁻¹`. `None` unless both are
+/// positive definite (Cholesky succeeds, `σ > 0`).
+fn contragredient(r: &Mat<f64>, s: &Mat<f64>) -> Option<(Mat<f64>, Mat<f64>)> {
+    let n = r.nrows();
+    let l = r.llt(faer::Side::Lower).ok()?.L().to_owned();
+    let m = l.transpose() * s * &l;
+    let m = Mat::from_fn(n, n, |i, j| 0.5 * (m[(i, j)] + m[(j, i)]));
+    let evd = m.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let u = evd.U().to_owned();
+    let ev: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
+    if ev.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    // σ = √λ; Σ^{-1/2} = λ^{-1/4}.
+    let lu = &l * &u;
+    let t = Mat::from_fn(n, n, |i, j| lu[(i, j)] * ev[j].powf(-0.25));
+    let linv = l.partial_piv_lu().inverse();
+    let ut_linv = u.transpose() * &linv;
+    let tinv = Mat::from_fn(n, n, |i, j| ut_linv[(i, j)] * ev[i].powf(0.25));
+    if !(frob(t.as_ref()).is_finite() && frob(tinv.as_ref()).is_finite()) {
+        return None;
+    }
+    Some((t, tinv))
+}
+
+/// The plant in the state coordinates `x = T x̃`: `(T⁻¹AT, T⁻¹B, CT)`.
+fn transform_states(p: &Parts, t: &Mat<f64>, tinv: &Mat<f64>) -> Parts {
+    let mut q = p.clone();
+    q.a = tinv * &p.a * t;
+    q.b1 = tinv * &p.b1;
+    q.b2 = tinv * &p.b2;
+    q.c1 = &p.c1 * t;
+    q.c2 = &p.c2 * t;
+    q
+}
+
 /// A natural size for `R` and `S` bounds: `LMI_BOUND` times the data's magnitude.
 fn bound_of(p: &Parts) -> f64 {
     let s = frob(p.a.as_ref())
@@ -443,6 +519,88 @@ fn bound_of(p: &Parts) -> f64 {
     tol::LMI_BOUND * s
 }
 
+/// The plant in balanced state coordinates `x = D x_s` (`D` diagonal, powers of 2):
+/// `A_s = D⁻¹AD`, `B_s = D⁻¹B`, `C_s = CD`. `D` balances the system matrix
+/// `[[A, B], [C, 0]]` in the state rows and columns only (SLICOT `TB01ID`'s idea, the
+/// Parlett–Reinsch/Osborne sweep of `dgebal` applied to a non-square pattern): for each state
+/// `i`, the off-diagonal row norm `‖[A(i,:), B(i,:)]‖₂` and column norm `‖[A(:,i); C(:,i)]‖₂`
+/// are brought within a factor 2 of each other. Including `B` and `C` keeps the scaling
+/// bounded on (block-)triangular `A`, where balancing `A` alone diverges.
+/// The input–output map, hence every controller and γ, is unchanged; the LMI variables map
+/// back by `R = D R_s D`, `S = D⁻¹ S_s D⁻¹`. Balancing keeps the LMI data (and the size of
+/// `R`, `S`) within a few orders of magnitude on plants whose states have very different
+/// scales (weights with poles at −10⁻⁴ next to gains 10³).
+fn balance_states(p: &Parts) -> (Parts, Vec<f64>) {
+    let n = p.n();
+    let mut d = vec![1.0f64; n];
+    let mut q = p.clone();
+    for _ in 0..tol::LMI_BALANCE_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let mut r2 = 0.0;
+            let mut c2 = 0.0;
+            for j in 0..n {
+                if j != i {
+                    r2 += q.a[(i, j)] * q.a[(i, j)];
+                    c2 += q.a[(j, i)] * q.a[(j, i)];
+                }
+            }
+            for j in 0..q.m1() {
+                r2 += q.b1[(i, j)] * q.b1[(i, j)];
+            }
+            for j in 0..q.m2() {
+                r2 += q.b2[(i, j)] * q.b2[(i, j)];
+            }
+            for j in 0..q.p1() {
+                c2 += q.c1[(j, i)] * q.c1[(j, i)];
+            }
+            for j in 0..q.p2() {
+                c2 += q.c2[(j, i)] * q.c2[(j, i)];
+            }
+            let (r, c) = (r2.sqrt(), c2.sqrt());
+            if !(r > 0.0 && c > 0.0 && r.is_finite() && c.is_finite()) {
+                continue;
+            }
+            // f = 2^k with c·f ≈ r/f; scale column i by f and row i by 1/f.
+            let mut f = 1.0f64;
+            while c * f * 2.0 < r / (f * 2.0) && f < tol::LMI_BALANCE_MAX_SCALE {
+                f *= 2.0;
+            }
+            while c * f / 2.0 > r * 2.0 / f && f > 1.0 / tol::LMI_BALANCE_MAX_SCALE {
+                f /= 2.0;
+            }
+            let di = d[i] * f;
+            if f == 1.0
+                || !(1.0 / tol::LMI_BALANCE_MAX_SCALE..=tol::LMI_BALANCE_MAX_SCALE).contains(&di)
+            {
+                continue;
+            }
+            changed = true;
+            d[i] = di;
+            for j in 0..n {
+                q.a[(j, i)] *= f;
+                q.a[(i, j)] /= f;
+            }
+            for j in 0..q.m1() {
+                q.b1[(i, j)] /= f;
+            }
+            for j in 0..q.m2() {
+                q.b2[(i, j)] /= f;
+            }
+            for j in 0..q.p1() {
+                q.c1[(j, i)] *= f;
+            }
+            for j in 0..q.p2() {
+                q.c2[(j, i)] *= f;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (q, d)
+}
+
 /// The LMI method of [`crate::hinfsyn`].
 pub(crate) fn lmi_method(
     prob: &HinfProblem<'_>,
@@ -451,24 +609,69 @@ pub(crate) fn lmi_method(
     rel_tol: f64,
     max_iter: usize,
 ) -> Result<HinfSolution> {
-    let p = parts;
-    let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
-    let nr = null_space(hcat(p.b2.transpose(), p.d12.transpose()).as_ref())?;
-    let ns = null_space(hcat(p.c2.as_ref(), p.d21.as_ref()).as_ref())?;
-    let lmis = GaLmis { p, nr, ns };
+    let (scaled, dscale) = balance_states(parts);
+    let n = parts.n();
+    // Total state transformation x = T x̃ of the working plant `cur`, and T⁻¹.
+    let mut tt = Mat::from_fn(n, n, |i, j| if i == j { dscale[i] } else { 0.0 });
+    let mut tt_inv = Mat::from_fn(n, n, |i, j| if i == j { 1.0 / dscale[i] } else { 0.0 });
+    let mut cur = scaled;
+    let fixed_gamma = matches!(gamma_range, Some((lo, hi)) if lo == hi);
+    // Phase 0: recentring. While the γ-minimisation stalls or its point presses against the
+    // bounds R, S ⪯ bound·I, move to the state coordinates in which that point's R and S
+    // are equal and diagonal (contragredient transformation) and solve again there.
+    let mut gmin_res: Option<(Sdp, SdpResult)> = None;
+    if !fixed_gamma {
+        for round in 0..=tol::LMI_RECENTER_ROUNDS {
+            let lmis = GaLmis::new(&cur)?;
+            let bound = bound_of(&cur);
+            let (sdp, res) = gamma_min(&lmis, bound)?;
+            let nsym = lmis.nsym();
+            let stalled = !res.ok();
+            let recentre = if round < tol::LMI_RECENTER_ROUNDS && res.z.len() == 2 * nsym + 1 {
+                let r = sym_from(&res.z, n, 0);
+                let s = sym_from(&res.z, n, nsym);
+                let active = [&r, &s].iter().any(|m| {
+                    m.self_adjoint_eigenvalues(faer::Side::Lower)
+                        .ok()
+                        .and_then(|ev| ev.last().copied())
+                        .is_some_and(|l| l >= tol::LMI_BOUND_ACTIVE * bound)
+                });
+                // A stall is retried once in new coordinates (it usually comes from the
+                // spread of R, S, as on the unstable augw plant); a stall that persists
+                // after recentring is not cured by more rounds (random n = 20: four stalled
+                // rounds of 4 s each), while an active bound keeps moving.
+                if (stalled && round == 0) || active { contragredient(&r, &s) } else { None }
+            } else {
+                None
+            };
+            match recentre {
+                Some((t, tinv)) => {
+                    cur = transform_states(&cur, &t, &tinv);
+                    tt = &tt * &t;
+                    tt_inv = &tinv * &tt_inv;
+                }
+                None => {
+                    gmin_res = Some((sdp, res));
+                    break;
+                }
+            }
+        }
+    }
+    let p = &cur;
+    let (m1, m2, p1, p2) = (p.m1(), p.m2(), p.p1(), p.p2());
+    let lmis = GaLmis::new(p)?;
     let nsym = lmis.nsym();
     let bound = bound_of(p);
     let mut history = Vec::new();
+    let floor = tol::LMI_GAMMA_FLOOR * bound / tol::LMI_BOUND;
     // Phase 1: γ_min (or the given range's lower end as a floor).
     let (gamma_lower, mut gamma) = match gamma_range {
         Some((lo, hi)) if lo == hi => (lo, hi),
         _ => {
-            let mut sdp = Sdp::new(2 * nsym + 1);
-            lmis.build(&mut sdp, None, None, 0.0, bound);
-            sdp.add_nonnegative(&[(2 * nsym, 1.0)], 0.0);
-            let mut q = vec![0.0; 2 * nsym + 1];
-            q[2 * nsym] = 1.0;
-            let res = sdp.solve(&q)?;
+            let (sdp, res) = match gmin_res.take() {
+                Some(v) => v,
+                None => gamma_min(&lmis, bound)?,
+            };
             // A stalled solve (`InsufficientProgress`, `NumericalError`) usually ends near the
             // optimum: its γ is a starting point, verified by the strictness SDP of each
             // controller attempt below (which raises γ while it is not certified).
@@ -478,11 +681,14 @@ pub(crate) fn lmi_method(
                 (false, Some(g)) if sdp.min_slack(&res.z) > -tol::LMI_SOLVER_SLACK * (1.0 + g) => {
                     (g, g)
                 }
+                // Stalled with a point that violates the LMIs: its γ is only a hint (it can
+                // be below the optimum), not a lower bound; the attempts below raise it.
+                (false, Some(g)) if g > 0.0 => (g, 0.0),
                 _ => {
                     // The γ-minimisation failed outright: bisect γ on the verified strictness
                     // SDP instead (slower, one SDP per test, but every verdict is checked).
                     let test = |g: f64| -> Result<std::result::Result<(), Infeasibility>> {
-                        Ok(strictness_at(&lmis, g, bound)?.map(|_| ()))
+                        Ok(strictness_at(&lmis, g, bound)?.map(|_| ()).map_err(|e| e.why))
                     };
                     let (lo, hi, (), steps) =
                         crate::hinf::bisect(gamma_range, 0.0, rel_tol, max_iter, test).map_err(
@@ -506,7 +712,6 @@ pub(crate) fn lmi_method(
             }
             // An optimum at (or numerically at) zero is not attained; the controller SDPs at a
             // γ of 10⁻⁸ are singular, so the first attempt is at least the floor.
-            let floor = tol::LMI_GAMMA_FLOOR * bound / tol::LMI_BOUND;
             (lower.max(lo), (gmin * (1.0 + rel_tol)).max(lo).max(floor))
         }
     };
@@ -515,15 +720,41 @@ pub(crate) fn lmi_method(
         if history.len() > max_iter + tol::BACKOFF_STEPS {
             break;
         }
-        match controller_at(&lmis, gamma, bound)? {
-            Ok((k, r, s)) => {
-                history.push(GammaStep { gamma, infeasibility: None });
+        let attempt_result = match controller_at(&lmis, gamma, bound)? {
+            Ok(lc) => {
+                let LmiController { k, r, s, certified } = lc;
                 let k = k.shift_d22(p.d22.as_ref())?;
                 let controller = k
                     .into_ss()?
                     .with_input_names(prob.plant.output_names()[p1..].to_vec())?
                     .with_output_names(prob.plant.input_names()[m1..].to_vec())?;
                 let closed_loop = lft_lower(prob.plant, &controller, prob.nmeas, prob.ncon)?;
+                // The closed loop itself is the final certificate: always stable, and for a
+                // controller from a stalled solve also ‖F_l‖∞ ≤ γ by our own norm.
+                let check = if !statespace::analysis::is_stable(&closed_loop)? {
+                    Err(Infeasibility::Lmi { detail: "closed loop unstable".into() })
+                } else if certified {
+                    Ok(())
+                } else {
+                    let h = statespace::norm::hinfnorm(&closed_loop, tol::LMI_NORM_CHECK)?.norm;
+                    if h <= gamma {
+                        Ok(())
+                    } else {
+                        Err(Infeasibility::Lmi {
+                            detail: format!("uncertified controller: ‖F_l‖∞ = {h:e} > γ"),
+                        })
+                    }
+                };
+                check.map(|()| (controller, closed_loop, r, s))
+            }
+            Err(why) => Err(why),
+        };
+        match attempt_result {
+            Ok((controller, closed_loop, r, s)) => {
+                history.push(GammaStep { gamma, infeasibility: None });
+                // Back to the plant's state coordinates: R = T R̃ Tᵀ, S = T⁻ᵀ S̃ T⁻¹.
+                let r = &tt * &r * tt.transpose();
+                let s = tt_inv.transpose() * &s * &tt_inv;
                 let rinv = r.partial_piv_lu().inverse();
                 let sinv = s.partial_piv_lu().inverse();
                 let x_inf = &rinv * gamma;
@@ -581,11 +812,23 @@ pub(crate) fn lmi_method(
                         reason: why.to_string(),
                     });
                 }
-                gamma *= 1.0 + tol::BACKOFF_FACTOR * rel_tol * (1u64 << attempt) as f64;
+                // At the floor (an optimum at zero, not attained) the SDPs are singular:
+                // grow γ geometrically there instead of by the tolerance.
+                gamma *= if gamma <= floor * (1.0 + rel_tol) {
+                    tol::LMI_ZERO_GAMMA_GROWTH
+                } else {
+                    1.0 + tol::BACKOFF_FACTOR * rel_tol * (1u64 << attempt) as f64
+                };
             }
         }
     }
     Err(SynthError::InfeasibleAtUpperBound { gamma, reason: "iteration limit".into() })
+}
+
+/// Why [`strictness_at`] certified nothing, and the solver's (finite) point, if any.
+struct NotStrict {
+    why: Infeasibility,
+    point: Option<SdpResult>,
 }
 
 /// The largest verified strictness `t*` of the three LMIs at `γ` (they hold with `⪯ −t*·I`)
@@ -594,7 +837,7 @@ fn strictness_at(
     lmis: &GaLmis<'_>,
     gamma: f64,
     bound: f64,
-) -> Result<std::result::Result<(f64, SdpResult), Infeasibility>> {
+) -> Result<std::result::Result<(f64, SdpResult), NotStrict>> {
     let t = 2 * lmis.nsym();
     let mut sdp = Sdp::new(t + 1);
     lmis.build(&mut sdp, Some(gamma), Some(t), 0.0, bound);
@@ -610,50 +853,92 @@ fn strictness_at(
     // hold with −(t + min(0, slack))·I.
     let tstar = verified(&sdp, &res, t);
     if tstar <= 0.0 {
-        return Ok(Err(Infeasibility::Lmi {
+        let why = Infeasibility::Lmi {
             detail: format!(
                 "{:?}, strictness {:e}",
                 res.status,
                 res.z.get(t).copied().unwrap_or(f64::NAN)
             ),
-        }));
+        };
+        let finite = res.z.len() == t + 1 && res.z.iter().all(|v| v.is_finite());
+        return Ok(Err(NotStrict { why, point: finite.then_some(res) }));
     }
     Ok(Ok((tstar, res)))
 }
 
+/// A controller built from the LMI points at `γ`, and whether the SDPs certify it.
+struct LmiController {
+    k: Controller,
+    r: Mat<f64>,
+    s: Mat<f64>,
+    /// Both the `(R, S)` strictness and the controller's closed-loop bounded-real
+    /// inequality were verified positive on the returned points ([`verified`]). When
+    /// `false` the controller comes from a stalled solve and must be checked on the closed
+    /// loop itself (stability and `‖F_l‖∞ ≤ γ`) before it is returned.
+    certified: bool,
+}
+
+/// The smallest eigenvalue of `[[R, I], [I, S]]`; `X_cl = [[S, N], [N, N]]`, `N = S − R⁻¹`,
+/// is positive definite iff it is positive.
+fn coupling_margin(r: &Mat<f64>, s: &Mat<f64>) -> f64 {
+    let n = r.nrows();
+    let m = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => r[(i, j)],
+        (false, false) => s[(i - n, j - n)],
+        _ if i % n == j % n => 1.0,
+        _ => 0.0,
+    });
+    match m.self_adjoint_eigenvalues(faer::Side::Lower) {
+        Ok(ev) if ev.iter().all(|v| v.is_finite()) => ev.first().copied().unwrap_or(0.0),
+        _ => f64::NEG_INFINITY,
+    }
+}
+
 /// The most strictly feasible `(R, S)` at `γ` and the controller from them; `Ok(Err(..))`
-/// when the LMIs are infeasible at `γ`.
-#[allow(clippy::type_complexity)]
+/// when no usable point exists at `γ`. A point from a stalled strictness or controller SDP
+/// is still used when it defines a positive definite `X_cl` (then `certified` is `false`).
 fn controller_at(
     lmis: &GaLmis<'_>,
     gamma: f64,
     bound: f64,
-) -> Result<std::result::Result<(Controller, Mat<f64>, Mat<f64>), Infeasibility>> {
+) -> Result<std::result::Result<LmiController, Infeasibility>> {
     let p = lmis.p;
     let (n, m1, m2, p1, p2) = (p.n(), p.m1(), p.m2(), p.p1(), p.p2());
     let nsym = lmis.nsym();
     let t = 2 * nsym; // γ is fixed, so its slot holds the strictness t
-    let (tstar, res) = match strictness_at(lmis, gamma, bound)? {
-        Ok(v) => v,
-        Err(why) => return Ok(Err(why)),
+    let (tstar, res, mut certified) = match strictness_at(lmis, gamma, bound)? {
+        Ok((tstar, res)) => (tstar, res, true),
+        Err(why) => match why.point {
+            Some(res) => (0.0, res, false),
+            None => return Ok(Err(why.why)),
+        },
     };
     // The most strictly feasible (R, S) tend to be huge; at half that strictness take the
     // smallest trace(R) + trace(S), which keeps X_cl (and the controller) well scaled.
-    let margin = tol::LMI_MARGIN_FRACTION * tstar;
-    let mut sdp = Sdp::new(t + 1);
-    lmis.build(&mut sdp, Some(gamma), None, margin, bound);
-    let mut q = vec![0.0; t + 1];
-    for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
-        if i == j {
-            q[k] = 1.0;
-            q[nsym + k] = 1.0;
+    let res = if certified {
+        let margin = tol::LMI_MARGIN_FRACTION * tstar;
+        let mut sdp = Sdp::new(t + 1);
+        lmis.build(&mut sdp, Some(gamma), None, margin, bound);
+        let mut q = vec![0.0; t + 1];
+        for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
+            if i == j {
+                q[k] = 1.0;
+                q[nsym + k] = 1.0;
+            }
         }
-    }
-    let res2 = sdp.solve(&q)?;
-    // Kept if its point satisfies the LMIs with at least part of the margin.
-    let res = if sdp.min_slack(&res2.z) > -margin * tol::LMI_MARGIN_FRACTION { res2 } else { res };
+        let res2 = sdp.solve(&q)?;
+        // Kept if its point satisfies the LMIs with at least part of the margin.
+        if sdp.min_slack(&res2.z) > -margin * tol::LMI_MARGIN_FRACTION { res2 } else { res }
+    } else {
+        res
+    };
     let r = sym_from(&res.z, n, 0);
     let s = sym_from(&res.z, n, nsym);
+    if coupling_margin(&r, &s) <= 0.0 {
+        return Ok(Err(Infeasibility::Lmi {
+            detail: format!("{:?}: [[R, I], [I, S]] is not positive definite", res.status),
+        }));
+    }
     // X_cl = [[S, N], [N, N]], N = S − R⁻¹.
     let rinv = r.partial_piv_lu().inverse();
     let nn = &s - &rinv;
@@ -763,7 +1048,12 @@ fn controller_at(
     q[sv] = tol::LMI_CONTROLLER_REG / bound;
     let res = sdp.solve(&q)?;
     if verified(&sdp, &res, tv) <= 0.0 {
-        return Ok(Err(Infeasibility::Lmi { detail: format!("controller LMI: {:?}", res.status) }));
+        if res.z.len() != nth + 2 || res.z.iter().any(|v| !v.is_finite()) {
+            return Ok(Err(Infeasibility::Lmi {
+                detail: format!("controller LMI: {:?}", res.status),
+            }));
+        }
+        certified = false;
     }
     let th = Mat::from_fn(rows, cols, |i, j| res.z[j * rows + i]);
     let k = Controller {
@@ -772,7 +1062,7 @@ fn controller_at(
         c: th.submatrix(n, 0, m2, n).to_owned(),
         d: th.submatrix(n, n, m2, p2).to_owned(),
     };
-    Ok(Ok((k, r, s)))
+    Ok(Ok(LmiController { k, r, s, certified }))
 }
 
 #[cfg(test)]
@@ -782,6 +1072,7 @@ mod tests {
     use statespace::Ss;
     use statespace::analysis::is_stable;
     use statespace::norm::hinfnorm;
+    use testkit::approx::assert_mat_close;
     use testkit::strategies::{random_mat, random_stable, rng};
 
     fn plant(seed: u64, n: usize, d12: f64) -> Ss {
@@ -817,6 +1108,72 @@ mod tests {
             assert!(h <= lmi.gamma * (1.0 + 1e-6), "seed {seed}: ‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
             assert!(lmi.rho_xy < lmi.gamma * lmi.gamma * (1.0 + 1e-6));
         }
+    }
+
+    #[test]
+    fn contragredient_makes_r_and_s_equal_and_diagonal() {
+        let mut r = rng(11);
+        for n in [1usize, 2, 5] {
+            let g = random_mat(&mut r, n, n);
+            let h = random_mat(&mut r, n, n);
+            // R, S ≻ 0 with very different scales.
+            let rr = &g * g.transpose() * 1e4 + Mat::<f64>::identity(n, n);
+            let ss = &h * h.transpose() * 1e-3 + Mat::<f64>::identity(n, n) * 1e-2;
+            let (t, tinv) = super::contragredient(&rr, &ss).unwrap();
+            let id = &t * &tinv;
+            assert_mat_close(id.as_ref(), Mat::<f64>::identity(n, n).as_ref(), 1e-9, 0.0);
+            let rt = &tinv * &rr * tinv.transpose();
+            let st = t.transpose() * &ss * &t;
+            let scale = super::frob(rt.as_ref());
+            assert_mat_close(rt.as_ref(), st.as_ref(), 1e-9 * scale, 0.0);
+            for i in 0..n {
+                for j in 0..n {
+                    if i != j {
+                        assert!(rt[(i, j)].abs() <= 1e-9 * scale, "n = {n}: off-diagonal");
+                    }
+                }
+            }
+        }
+        // Not positive definite: no transformation.
+        let m = Mat::<f64>::identity(2, 2) * -1.0;
+        assert!(super::contragredient(&m, &Mat::<f64>::identity(2, 2)).is_none());
+    }
+
+    #[test]
+    fn state_balancing_keeps_the_transfer_function() {
+        let p = plant(3, 3, 1.0);
+        let mut parts =
+            crate::plant::partition(&crate::SynthProblem { plant: &p, nmeas: 1, ncon: 1 }).unwrap();
+        // Badly scaled states: x₀ in micro-units.
+        for j in 0..3 {
+            parts.a[(0, j)] *= 1e6;
+            parts.a[(j, 0)] *= 1e-6;
+        }
+        parts.a[(0, 0)] *= 1e6; // undo the double scaling of the diagonal entry
+        for j in 0..parts.m1() {
+            parts.b1[(0, j)] *= 1e6;
+        }
+        for j in 0..parts.m2() {
+            parts.b2[(0, j)] *= 1e6;
+        }
+        for i in 0..parts.p1() {
+            parts.c1[(i, 0)] *= 1e-6;
+        }
+        for i in 0..parts.p2() {
+            parts.c2[(i, 0)] *= 1e-6;
+        }
+        let (q, d) = super::balance_states(&parts);
+        assert!(d.iter().all(|v| *v > 0.0 && (v.log2() - v.log2().round()).abs() == 0.0));
+        // x = D x_s: A_s = D⁻¹AD exactly (powers of 2).
+        for i in 0..3 {
+            for j in 0..3 {
+                let want = parts.a[(i, j)] * d[j] / d[i];
+                assert!((q.a[(i, j)] - want).abs() <= 1e-12 * want.abs().max(1.0));
+            }
+        }
+        // The scaled rows and columns are within a few orders of magnitude again.
+        let big = super::frob(q.b2.as_ref()) + super::frob(q.b1.as_ref());
+        assert!(big < 1e3, "B after balancing: {big:e}");
     }
 
     #[test]

@@ -272,29 +272,39 @@ fn benchmark_random_plants_n20_n50() {
     }
 }
 
-/// Reference cases on which the LMI method does not find a controller yet, or too slowly for
-/// a test (issue #4, not solved):
-/// * `pycontrol_test_first_order` (γ_opt = 0): the controller SDP is singular at small γ
-///   (`NumericalError` at γ ≈ 7·10⁻⁶).
-/// * `skogestad_ex2_11…` (weight poles at −10⁻⁴): the γ-minimisation ends at γ ≈ 4.9·10³
-///   (optimum 2.21); the bound `R, S ⪯ LMI_BOUND·s·I` cuts the huge LMI solutions off.
-/// * `augw_W1_W2_W3_unstable_plant`: the controller SDP ends `AlmostSolved` without a
-///   verified positive strictness.
-/// * `random_plant_n20…`: the γ-minimisation stalls (`NumericalError`); the verified
-///   bisection fallback then succeeds (γ = 32.05 vs 31.85, stable, ‖F_l‖∞ = 31.97 ≤ γ) but
-///   takes ~250 s in the test profile.
+/// Reference cases on which the LMI method does not meet [`LMI_GAMMA_REL`] yet, or too slowly
+/// for a test (issue #4):
+/// * `skogestad_ex2_11…` (W1² with a double pole at −10⁻³): the output-estimation part is
+///   singular — `D21 = 1` and `A − B1·D21⁻¹·C2` is stable, so the Riccati `Y∞` is exactly 0
+///   and the LMI variable `S = γ·Y∞⁻¹` is unbounded at the optimum (non-strict feasibility).
+///   A finite `S` that satisfies the `S`-LMI near γ_opt = 2.21 needs eigenvalues ≳ 10¹⁰ next
+///   to `R`'s ~1 (`R = γ·X∞⁻¹`, `X∞` spans 10⁻⁶…10⁷); the bound `R, S ⪯ LMI_BOUND·s·I` (s ≈
+///   100) cuts it off, and with a larger bound or after recentring clarabel stalls
+///   (`NumericalError`/`AlmostSolved`) at γ ≈ 1–2·10⁴, where the reconstructed controllers
+///   do not stabilize. The fix is to eliminate the `S`-LMI in this case (the problem is then
+///   a state-feedback LMI in `R` with the exact estimator `B1·D21⁻¹`), not done.
+/// * `random_plant_n20…`: passes (γ = 31.86–32.00 vs 31.85, +0.05–0.5 %, stable,
+///   ‖F_l‖∞ ≤ γ) but takes 39–68 s in the test profile on the shared 2-core machine (was
+///   ~250 s): 3–4 γ-minimisation/strictness SDPs of 421 variables at ~4 s each and one
+///   controller SDP of 486 variables at ~10 s. Under the 20 s budget needs the explicit
+///   controller formulas instead of the controller SDP, not done.
 ///
 /// The SOURCE notes of `hinfsyn.json` report the same trouble for a cvxpy + clarabel LMI peer.
-const LMI_KNOWN_FAILURES: [&str; 4] = [
-    "pycontrol_test_first_order",
-    "skogestad_ex2_11_design2_augw_W1sq_W2",
-    "augw_W1_W2_W3_unstable_plant",
-    "random_plant_n20_m13_p13",
-];
+const LMI_KNOWN_FAILURES: [&str; 2] =
+    ["skogestad_ex2_11_design2_augw_W1sq_W2", "random_plant_n20_m13_p13"];
+
+/// Relative tolerance of the LMI method's γ against the optimum (SLICOT `SB10AD`'s γ): the
+/// bounds on `R, S` and the controller reconstruction at a margin cost up to a few per mille
+/// on the passing cases (skogestad_ex3_8 +0.3 %, augw unstable +0.5 %, random n8 +0.1 %).
+const LMI_GAMMA_REL: f64 = 3e-2;
+
+/// Largest γ accepted for a reference case whose optimum is 0 (not attained): the LMI method
+/// starts at its floor `LMI_GAMMA_FLOOR·s` (≈ 6·10⁻⁶ for the first-order plant) and raises γ
+/// by decades while the controller at the singular floor is not certified.
+const LMI_ZERO_GAMMA_MAX: f64 = 1e-3;
 
 /// The LMI method (Gahinet–Apkarian, clarabel) on the reference cases outside
-/// [`LMI_KNOWN_FAILURES`]: γ within 4 % of the optimum (the variable bounds and the margin
-/// fraction of the controller reconstruction cost a few per cent), never below it, stable
+/// [`LMI_KNOWN_FAILURES`]: γ within [`LMI_GAMMA_REL`] of the optimum, never below it, stable
 /// loop, ‖F_l‖∞ ≤ γ by our own norm.
 #[test]
 fn lmi_method_on_reference_cases() {
@@ -310,13 +320,29 @@ fn lmi_method_on_reference_cases() {
         let opts = HinfOptions { method: synth::HinfMethod::Lmi, ..HinfOptions::default() };
         let sol = hinfsyn(&HinfProblem { plant: &p, nmeas, ncon }, &opts)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(sol.gamma <= gamma_opt * 1.04, "{name}: γ = {} vs {gamma_opt}", sol.gamma);
-        assert!(sol.gamma >= gamma_opt * (1.0 - 1e-6), "{name}: γ = {} below optimum", sol.gamma);
+        if gamma_opt == 0.0 {
+            assert!(
+                sol.gamma > 0.0 && sol.gamma <= LMI_ZERO_GAMMA_MAX,
+                "{name}: γ = {}",
+                sol.gamma
+            );
+        } else {
+            assert!(
+                sol.gamma <= gamma_opt * (1.0 + LMI_GAMMA_REL),
+                "{name}: γ = {} vs {gamma_opt}",
+                sol.gamma
+            );
+            assert!(
+                sol.gamma >= gamma_opt * (1.0 - 1e-6),
+                "{name}: γ = {} below optimum",
+                sol.gamma
+            );
+        }
         let cl = lft_lower(&p, &sol.controller, nmeas, ncon).unwrap();
         assert!(is_stable(&cl).unwrap(), "{name}: closed loop unstable");
         let h = hinfnorm(&cl, 1e-8).unwrap().norm;
         assert!(h <= sol.gamma * (1.0 + NORM_SLACK), "{name}: ‖F_l‖∞ = {h} > γ = {}", sol.gamma);
         checked += 1;
     }
-    assert!(checked >= 2, "only {checked} cases checked");
+    assert!(checked >= 4, "only {checked} cases checked");
 }
