@@ -14,7 +14,9 @@
 //!   against the Francis QR (test-only `via_qz` module, `timing_francis_vs_qz`, release
 //!   build): Francis 1.0 / 4.2 / 28 ms for n = 50 / 100 / 200 with backward error ≤ 9e-15,
 //!   QZ 1.1 / 6000+ / 44 ms with backward error up to 1.5e-11 (faer's QZ stalls for
-//!   n ≈ 75–100), so [`real_schur`] uses Francis QR.
+//!   n ≈ 75–100), so [`real_schur`] uses Francis QR. (Those Francis times are of the first
+//!   kernel; the column-slice kernel measures 2.6–3.0 / 15 / 115 ms for random n = 100 / 200 /
+//!   400, `RAYON_NUM_THREADS=1 cargo run --release -p linalg --example schur_timing`.)
 //! * Selectors for the common cases: [`stable_continuous`], [`stable_discrete`],
 //!   [`unstable_continuous`], [`unstable_discrete`].
 //!
