@@ -34,6 +34,20 @@
 //! magnitude. γ is a variable of the γ-minimisation (the LMIs are affine in it); bisection
 //! on the strictness SDP is only the fallback when that SDP returns no usable point.
 //!
+//! Exact-estimator special case (issue #4; Gahinet & Apkarian 1994, §special cases; the
+//! disturbance-feedforward problem of Zhou, Doyle & Glover, *Robust and Optimal Control*
+//! (1996), §16.4): when `D21` is square invertible and `A − B1·D21⁻¹·C2` is stable, the
+//! injection `L = B1·D21⁻¹` reconstructs `x` and `w` exactly from `y`, `Y∞ = 0` and `S` is
+//! unbounded at the optimum (no finite point attains it). The `S`-LMI is then dropped: `γ` is
+//! minimised over the full-information bounded-real LMI in `(R, W = K1·R, K2)` alone, and the
+//! controller is the observer `ẋ̂ = Ax̂ + B2u + L(y − C2x̂)` with `u = K1x̂ + K2·D21⁻¹(y −
+//! C2x̂)`, whose closed loop is the full-information one (the error `ė = (A − LC2)e` is
+//! unobservable from `w`), so the output-feedback optimum equals the full-information one.
+//! The dual (`D12` square invertible, `A − B2·D12⁻¹·C1` stable: `X∞ = 0`, the `R`-LMI is
+//! dropped) is solved on the transposed plant. `R` spans many orders of magnitude on these
+//! plants (`γX∞⁻¹`); while the γ-minimisation's point is not verified, the states are moved
+//! to the coordinates in which that point's `R` is the identity and the SDP is solved again.
+//!
 //! Robustness: no SDP status is trusted or rejected on its own. Every certificate is
 //! verified on the returned point — the smallest cone eigenvalue of the slack `b − Az`
 //! ([`Sdp::min_slack`]) gives the strictness the point actually achieves — so stalled solves
@@ -609,6 +623,10 @@ pub(crate) fn lmi_method(
     rel_tol: f64,
     max_iter: usize,
 ) -> Result<HinfSolution> {
+    // Exact-estimator (or dual) case: the S- (or R-) LMI is dropped, issue #4.
+    if let Some(case) = exact_case(parts) {
+        return exact_case_method(prob, parts, case, gamma_range, rel_tol, max_iter);
+    }
     let (scaled, dscale) = balance_states(parts);
     let n = parts.n();
     // Total state transformation x = T x̃ of the working plant `cur`, and T⁻¹.
@@ -1065,6 +1083,445 @@ fn controller_at(
     Ok(Ok(LmiController { k, r, s, certified }))
 }
 
+/// Which exact-estimator special case a plant falls in (Gahinet & Apkarian 1994, §special
+/// cases; the disturbance-feedforward problem of Zhou, Doyle & Glover, *Robust and Optimal
+/// Control* (1996), §16.4, and its dual, the output-estimation problem).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ExactCase {
+    /// `D21` square invertible and `A − B1·D21⁻¹·C2` stable: `w` is recovered exactly from
+    /// `y`, so `Y∞ = 0` and `S = γY∞⁻¹` is unbounded; the `S`-LMI is dropped.
+    Estimator,
+    /// `D12` square invertible and `A − B2·D12⁻¹·C1` stable (the dual): `X∞ = 0`, the
+    /// `R`-LMI is dropped. Solved as [`ExactCase::Estimator`] on the transposed plant.
+    Control,
+}
+
+/// `M` square and invertible to [`tol::LMI_EXACT_RCOND`] (`σ_min/σ_max`), and `A − B·M⁻¹·C`
+/// stable with margin [`tol::LMI_EXACT_STABILITY`]`·(1 + ‖A − BM⁻¹C‖_F)`.
+fn exact_inverse_stable(a: &Mat<f64>, b: &Mat<f64>, m: &Mat<f64>, c: &Mat<f64>) -> bool {
+    let k = m.nrows();
+    if k == 0 || m.ncols() != k || a.nrows() == 0 {
+        return false;
+    }
+    let sv = match m.singular_values() {
+        Ok(s) => s,
+        Err(_) => return false,
+    };
+    match (sv.first(), sv.last()) {
+        (Some(&hi), Some(&lo)) if hi > 0.0 && lo > tol::LMI_EXACT_RCOND * hi => {}
+        _ => return false,
+    }
+    let minv = m.partial_piv_lu().inverse();
+    let ae = a - b * &minv * c;
+    let margin = tol::LMI_EXACT_STABILITY * (1.0 + frob(ae.as_ref()));
+    match ae.eigenvalues() {
+        Ok(ev) => ev.iter().all(|l| l.re.is_finite() && l.re < -margin),
+        Err(_) => false,
+    }
+}
+
+/// The exact-estimator case of `p`, if any ([`ExactCase`]).
+fn exact_case(p: &Parts) -> Option<ExactCase> {
+    if exact_inverse_stable(&p.a, &p.b1, &p.d21, &p.c2) {
+        Some(ExactCase::Estimator)
+    } else if exact_inverse_stable(&p.a, &p.b2, &p.d12, &p.c1) {
+        Some(ExactCase::Control)
+    } else {
+        None
+    }
+}
+
+/// `T` with `T⁻¹ R T⁻ᵀ = I` (`R = UΛUᵀ`, `T = UΛ^{1/2}`) and `T⁻¹ = Λ^{-1/2}Uᵀ`; `None`
+/// unless `R` is positive definite with finite factors.
+fn identity_transform(r: &Mat<f64>) -> Option<(Mat<f64>, Mat<f64>)> {
+    let n = r.nrows();
+    let m = Mat::from_fn(n, n, |i, j| 0.5 * (r[(i, j)] + r[(j, i)]));
+    let evd = m.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let u = evd.U().to_owned();
+    let ev: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
+    let top = ev.iter().fold(0.0f64, |a, v| a.max(*v));
+    if !(top.is_finite() && top > 0.0) || ev.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    // A stalled point's R can be slightly indefinite: its eigenvalues are clipped at
+    // `LMI_NULLSPACE·λ_max` (only the coordinates are chosen from it, not a certificate).
+    let ev: Vec<f64> = ev.iter().map(|v| v.max(tol::LMI_NULLSPACE * top)).collect();
+    let t = Mat::from_fn(n, n, |i, j| u[(i, j)] * ev[j].sqrt());
+    let tinv = Mat::from_fn(n, n, |i, j| u[(j, i)] / ev[i].sqrt());
+    Some((t, tinv))
+}
+
+/// The dual plant `(Aᵀ, [C1ᵀ C2ᵀ], [B1ᵀ; B2ᵀ], Dᵀ)`: `F_l(Pᵀ, Kᵀ) = F_l(P, K)ᵀ`.
+fn transpose_parts(p: &Parts) -> Parts {
+    Parts {
+        a: p.a.transpose().to_owned(),
+        b1: p.c1.transpose().to_owned(),
+        b2: p.c2.transpose().to_owned(),
+        c1: p.b1.transpose().to_owned(),
+        c2: p.b2.transpose().to_owned(),
+        d11: p.d11.transpose().to_owned(),
+        d12: p.d21.transpose().to_owned(),
+        d21: p.d12.transpose().to_owned(),
+        d22: p.d22.transpose().to_owned(),
+    }
+}
+
+/// Variables of the full-information bounded-real LMI: `z = [svec(R), vec(W), vec(K2), γ|t]`
+/// with `W = K1·R` (`m2×n`) and `K2` (`m2×m1`), column-major.
+struct FiLmi<'a> {
+    p: &'a Parts,
+}
+
+impl FiLmi<'_> {
+    fn nsym(&self) -> usize {
+        let n = self.p.n();
+        n * (n + 1) / 2
+    }
+    fn w_off(&self) -> usize {
+        self.nsym()
+    }
+    fn k2_off(&self) -> usize {
+        self.nsym() + self.p.m2() * self.p.n()
+    }
+    /// Index of `γ` (or, with `γ` fixed, of the strictness `t`).
+    fn last(&self) -> usize {
+        self.k2_off() + self.p.m2() * self.p.m1()
+    }
+
+    /// Adds, on `(x, z, w)`,
+    /// `−[[AR + RAᵀ + B2W + WᵀB2ᵀ, RC1ᵀ + WᵀD12ᵀ, B1 + B2K2], [·, −γI, D11 + D12K2],
+    /// [·, ·, −γI]] − tI ⪰ 0`, `R − tI ⪰ 0` and `R ⪯ bound·I`. `gamma`: `Some(γ)` fixes it
+    /// (the last slot is then `t`), `None` makes it the last variable (then `t = 0`).
+    fn build(&self, sdp: &mut Sdp, gamma: Option<f64>, bound: f64) {
+        let p = self.p;
+        let (n, m1, m2, p1) = (p.n(), p.m1(), p.m2(), p.p1());
+        let d = n + p1 + m1;
+        let (zo, wo) = (n, n + p1);
+        let last = self.last();
+        let sym = |m: &mut Mat<f64>, i: usize, j: usize, v: f64| {
+            m[(i, j)] += v;
+            if i != j {
+                m[(j, i)] += v;
+            }
+        };
+        // Constant part C (its negative goes into F₀).
+        let mut c = Mat::<f64>::zeros(d, d);
+        for i in 0..n {
+            for j in 0..m1 {
+                sym(&mut c, i, wo + j, p.b1[(i, j)]);
+            }
+        }
+        for i in 0..p1 {
+            for j in 0..m1 {
+                sym(&mut c, zo + i, wo + j, p.d11[(i, j)]);
+            }
+        }
+        let mut terms: Vec<(usize, Mat<f64>)> = Vec::new();
+        for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
+            // R = E_ij + E_ji: AE + EAᵀ and E C1ᵀ.
+            let mut e = Mat::<f64>::zeros(n, n);
+            e[(i, j)] = 1.0;
+            e[(j, i)] = 1.0;
+            let ae = &p.a * &e;
+            let ec = &e * p.c1.transpose();
+            let mut m = Mat::<f64>::zeros(d, d);
+            for r in 0..n {
+                for s in 0..n {
+                    m[(r, s)] = ae[(r, s)] + ae[(s, r)];
+                }
+                for s in 0..p1 {
+                    sym(&mut m, r, zo + s, ec[(r, s)]);
+                }
+            }
+            terms.push((k, -m));
+        }
+        for col in 0..n {
+            for row in 0..m2 {
+                // W = e_row e_colᵀ: B2W + WᵀB2ᵀ (x, x) and WᵀD12ᵀ (x, z).
+                let mut m = Mat::<f64>::zeros(d, d);
+                for r in 0..n {
+                    // (B2W)ᵣ,col = B2[r, row], plus its transpose (twice on the diagonal).
+                    let v = p.b2[(r, row)];
+                    sym(&mut m, r, col, if r == col { 2.0 * v } else { v });
+                }
+                for s in 0..p1 {
+                    sym(&mut m, col, zo + s, p.d12[(s, row)]);
+                }
+                terms.push((self.w_off() + col * m2 + row, -m));
+            }
+        }
+        for col in 0..m1 {
+            for row in 0..m2 {
+                // K2 = e_row e_colᵀ: B2K2 (x, w) and D12K2 (z, w).
+                let mut m = Mat::<f64>::zeros(d, d);
+                for r in 0..n {
+                    sym(&mut m, r, wo + col, p.b2[(r, row)]);
+                }
+                for s in 0..p1 {
+                    sym(&mut m, zo + s, wo + col, p.d12[(s, row)]);
+                }
+                terms.push((self.k2_off() + col * m2 + row, -m));
+            }
+        }
+        let mut f0 = -c;
+        match gamma {
+            Some(g) => {
+                for i in n..d {
+                    f0[(i, i)] += g;
+                }
+                terms.push((last, -Mat::<f64>::identity(d, d)));
+            }
+            None => {
+                let g = Mat::from_fn(d, d, |i, j| if i == j && i >= n { 1.0 } else { 0.0 });
+                terms.push((last, g));
+            }
+        }
+        sdp.add_lmi(f0.as_ref(), &terms);
+        // R − tI ⪰ 0 and bound·I − R ⪰ 0.
+        let mut rt: Vec<(usize, Mat<f64>)> = Vec::new();
+        let mut rb: Vec<(usize, Mat<f64>)> = Vec::new();
+        for (k, (i, j)) in sym_basis(n).into_iter().enumerate() {
+            let mut e = Mat::<f64>::zeros(n, n);
+            e[(i, j)] = 1.0;
+            e[(j, i)] = 1.0;
+            rb.push((k, -&e));
+            rt.push((k, e));
+        }
+        if gamma.is_some() {
+            rt.push((last, -Mat::<f64>::identity(n, n)));
+        }
+        sdp.add_lmi(Mat::<f64>::zeros(n, n).as_ref(), &rt);
+        sdp.add_lmi((Mat::<f64>::identity(n, n) * bound).as_ref(), &rb);
+    }
+
+    /// `(R, K1 = W·R⁻¹, K2)` from a point.
+    fn gains(&self, z: &[f64]) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+        let p = self.p;
+        let (n, m1, m2) = (p.n(), p.m1(), p.m2());
+        let r = sym_from(z, n, 0);
+        let w = Mat::from_fn(m2, n, |i, j| z[self.w_off() + j * m2 + i]);
+        let k2 = Mat::from_fn(m2, m1, |i, j| z[self.k2_off() + j * m2 + i]);
+        let k1 = &w * r.partial_piv_lu().inverse();
+        (r, k1, k2)
+    }
+}
+
+/// The observer-based controller of the exact-estimator case (`D22 = 0`): with the exact
+/// injection `L = B1·D21⁻¹` the estimate `x̂` equals `x` and `ŵ = D21⁻¹(y − C2x̂) = w`, so
+/// the full-information law `u = K1 x + K2 w` becomes
+/// `ẋ̂ = A x̂ + B2 u + L(y − C2 x̂)`, `u = K1 x̂ + K2 D21⁻¹ (y − C2 x̂)`:
+/// `A_K = A + B2 C_K − L C2`, `B_K = L + B2 D_K`, `C_K = K1 − K2 D21⁻¹ C2`, `D_K = K2 D21⁻¹`.
+/// The closed loop is the full-information loop plus the estimation error `ė = (A − LC2)e`,
+/// unobservable from `w`.
+fn exact_estimator_controller(p: &Parts, k1: &Mat<f64>, k2: &Mat<f64>) -> Controller {
+    let d21inv = p.d21.partial_piv_lu().inverse();
+    let l = &p.b1 * &d21inv;
+    let dk = k2 * &d21inv;
+    let ck = k1 - &dk * &p.c2;
+    let ak = &p.a + &p.b2 * &ck - &l * &p.c2;
+    let bk = &l + &p.b2 * &dk;
+    Controller { a: ak, b: bk, c: ck, d: dk }
+}
+
+/// The LMI method in an exact-estimator case ([`ExactCase`]): `min γ` over the
+/// full-information bounded-real LMI in `(R, W, K2)` alone, then at each trial `γ` the most
+/// strictly feasible point, its gains and the observer-based controller
+/// ([`exact_estimator_controller`]), certified on the closed loop (stable,
+/// `‖F_l(P, K)‖∞ ≤ γ` by `hinfnorm`).
+fn exact_case_method(
+    prob: &HinfProblem<'_>,
+    parts: &Parts,
+    case: ExactCase,
+    gamma_range: Option<(f64, f64)>,
+    rel_tol: f64,
+    max_iter: usize,
+) -> Result<HinfSolution> {
+    let dual = case == ExactCase::Control;
+    let work = if dual { transpose_parts(parts) } else { parts.clone() };
+    let (balanced, dscale) = balance_states(&work);
+    let n = balanced.n();
+    let (m1, p1) = (parts.m1(), parts.p1());
+    let fixed_gamma = matches!(gamma_range, Some((lo, hi)) if lo == hi);
+    // Total state transformation x = T x̃ of the working plant (R = T R̃ Tᵀ).
+    let mut tt = Mat::from_fn(n, n, |i, j| if i == j { dscale[i] } else { 0.0 });
+    let mut cur = balanced;
+    // γ-minimisation, recentred while its point is not verified: the state coordinates
+    // are moved to those in which that point's R is the identity (R = T Tᵀ,
+    // T = U Λ^{1/2}) and the SDP is solved again; R of the output-estimation plants spans
+    // many orders of magnitude (R = γX∞⁻¹, X∞ from 10⁻⁶ to 10⁷ on skogestad_ex2_11).
+    let mut gmin_point: Option<(f64, bool)> = None;
+    if !fixed_gamma {
+        for round in 0..=tol::LMI_RECENTER_ROUNDS {
+            let fi = FiLmi { p: &cur };
+            let last = fi.last();
+            let bound = bound_of(&cur);
+            let mut sdp = Sdp::new(last + 1);
+            fi.build(&mut sdp, None, bound);
+            sdp.add_nonnegative(&[(last, 1.0)], 0.0);
+            let mut qv = vec![0.0; last + 1];
+            qv[last] = 1.0;
+            let res = sdp.solve(&qv)?;
+            let g = res.z.get(last).copied().filter(|g| g.is_finite() && *g >= 0.0);
+            let verified_point =
+                g.is_some_and(|g| sdp.min_slack(&res.z) > -tol::LMI_SOLVER_SLACK * (1.0 + g));
+            let recentre = match g {
+                Some(_) if !(verified_point && res.ok()) && round < tol::LMI_RECENTER_ROUNDS => {
+                    identity_transform(&sym_from(&res.z, n, 0))
+                }
+                _ => None,
+            };
+            match (recentre, g) {
+                (Some((t, tinv)), _) => {
+                    cur = transform_states(&cur, &t, &tinv);
+                    tt = &tt * &t;
+                }
+                (None, Some(g)) => {
+                    gmin_point = Some((g, verified_point));
+                    break;
+                }
+                (None, None) => {
+                    return Err(SynthError::InfeasibleAtUpperBound {
+                        gamma: gamma_range.map_or(f64::INFINITY, |r| r.1),
+                        reason: format!("full-information LMI: {:?}", res.status),
+                    });
+                }
+            }
+        }
+    }
+    let q = cur;
+    let fi = FiLmi { p: &q };
+    let bound = bound_of(&q);
+    let floor = tol::LMI_GAMMA_FLOOR * bound / tol::LMI_BOUND;
+    let last = fi.last();
+    let mut history = Vec::new();
+    let (gamma_lower, mut gamma) = match (gamma_range, gmin_point) {
+        (Some((lo, hi)), _) if lo == hi => (lo, hi),
+        (_, Some((gmin, verified_point))) => {
+            let lower = if verified_point { gmin } else { 0.0 };
+            let (lo, hi) = gamma_range.unwrap_or((0.0, f64::INFINITY));
+            if gmin > hi {
+                return Err(SynthError::InfeasibleAtUpperBound {
+                    gamma: hi,
+                    reason: format!("the LMI optimum is γ = {gmin:e}"),
+                });
+            }
+            history.push(GammaStep { gamma: gmin, infeasibility: None });
+            (lower.max(lo), (gmin * (1.0 + rel_tol)).max(lo).max(floor))
+        }
+        (_, None) => {
+            return Err(SynthError::InfeasibleAtUpperBound {
+                gamma: gamma_range.map_or(f64::INFINITY, |r| r.1),
+                reason: "full-information LMI: no point".into(),
+            });
+        }
+    };
+    for attempt in 0..=tol::BACKOFF_STEPS {
+        if history.len() > max_iter + tol::BACKOFF_STEPS {
+            break;
+        }
+        // Most strictly feasible point at γ: max t, −γ ≤ t ≤ γ.
+        let mut sdp = Sdp::new(last + 1);
+        fi.build(&mut sdp, Some(gamma), bound);
+        sdp.add_nonnegative(&[(last, -1.0)], gamma);
+        sdp.add_nonnegative(&[(last, 1.0)], gamma);
+        let mut qv = vec![0.0; last + 1];
+        qv[last] = -1.0;
+        let res = sdp.solve(&qv)?;
+        let finite = res.z.len() == last + 1 && res.z.iter().all(|v| v.is_finite());
+        let outcome = if !finite {
+            Err(Infeasibility::Lmi { detail: format!("full-information LMI: {:?}", res.status) })
+        } else {
+            let (r, k1, k2) = fi.gains(&res.z);
+            let k = exact_estimator_controller(&q, &k1, &k2);
+            let k = if dual {
+                Controller {
+                    a: k.a.transpose().to_owned(),
+                    b: k.c.transpose().to_owned(),
+                    c: k.b.transpose().to_owned(),
+                    d: k.d.transpose().to_owned(),
+                }
+            } else {
+                k
+            };
+            let controller = k
+                .shift_d22(parts.d22.as_ref())?
+                .into_ss()?
+                .with_input_names(prob.plant.output_names()[p1..].to_vec())?
+                .with_output_names(prob.plant.input_names()[m1..].to_vec())?;
+            let closed_loop = lft_lower(prob.plant, &controller, prob.nmeas, prob.ncon)?;
+            if !statespace::analysis::is_stable(&closed_loop)? {
+                Err(Infeasibility::Lmi { detail: "closed loop unstable".into() })
+            } else {
+                let h = statespace::norm::hinfnorm(&closed_loop, tol::LMI_NORM_CHECK)?.norm;
+                if h <= gamma {
+                    Ok((controller, closed_loop, r))
+                } else {
+                    Err(Infeasibility::Lmi {
+                        detail: format!("full-information controller: ‖F_l‖∞ = {h:e} > γ"),
+                    })
+                }
+            }
+        };
+        match outcome {
+            Ok((controller, closed_loop, r)) => {
+                history.push(GammaStep { gamma, infeasibility: None });
+                // R of the plant's own (possibly transposed) coordinates: R = T R̃ Tᵀ.
+                let r = &tt * &r * tt.transpose();
+                let riccati = r.partial_piv_lu().inverse() * gamma;
+                let zero = Mat::<f64>::zeros(n, n);
+                let (x_inf, y_inf) = if dual { (zero, riccati) } else { (riccati, zero) };
+                let ratio = |m: &Mat<f64>| -> f64 {
+                    m.singular_values()
+                        .ok()
+                        .and_then(|s| match (s.first(), s.last()) {
+                            (Some(&a), Some(&b)) if a > 0.0 => Some(b / a),
+                            _ => None,
+                        })
+                        .unwrap_or(0.0)
+                };
+                let rc = linalg::cond::rcond1(r.as_ref())?;
+                // The dropped LMI's variable is infinite: its Riccati solution is exactly 0.
+                let rcond = [
+                    if parts.m2() > 0 { ratio(&parts.d12) } else { 1.0 },
+                    if parts.p2() > 0 { ratio(&parts.d21) } else { 1.0 },
+                    if dual { 1.0 } else { rc },
+                    if dual { rc } else { 1.0 },
+                ];
+                return Ok(HinfSolution {
+                    controller,
+                    gamma,
+                    gamma_lower,
+                    closed_loop,
+                    x_inf,
+                    y_inf,
+                    rho_xy: 0.0,
+                    history,
+                    rcond,
+                    rcond_coupling: 1.0,
+                    method: HinfMethod::Lmi,
+                });
+            }
+            Err(why) => {
+                history.push(GammaStep { gamma, infeasibility: Some(why.clone()) });
+                if matches!(gamma_range, Some((lo, hi)) if lo == hi)
+                    || attempt == tol::BACKOFF_STEPS
+                {
+                    return Err(SynthError::InfeasibleAtUpperBound {
+                        gamma,
+                        reason: why.to_string(),
+                    });
+                }
+                gamma *= if gamma <= floor * (1.0 + rel_tol) {
+                    tol::LMI_ZERO_GAMMA_GROWTH
+                } else {
+                    1.0 + tol::BACKOFF_FACTOR * rel_tol * (1u64 << attempt) as f64
+                };
+            }
+        }
+    }
+    Err(SynthError::InfeasibleAtUpperBound { gamma, reason: "iteration limit".into() })
+}
+
 #[cfg(test)]
 mod tests {
     use crate::{HinfMethod, HinfOptions, HinfProblem, SynthError, hinfsyn};
@@ -1107,6 +1564,85 @@ mod tests {
             let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
             assert!(h <= lmi.gamma * (1.0 + 1e-6), "seed {seed}: ‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
             assert!(lmi.rho_xy < lmi.gamma * lmi.gamma * (1.0 + 1e-6));
+        }
+    }
+
+    /// A plant with `D21 = I` and `A − B1·C2` stable (disturbance feedforward): the exact
+    /// estimator case. `D12 = [0; 1]`, `D11 ≠ 0`.
+    fn df_plant(seed: u64, n: usize) -> Ss {
+        let mut r = rng(seed);
+        let a = random_stable(&mut r, n);
+        let b1 = random_mat(&mut r, n, 1) * 0.1;
+        let b2 = random_mat(&mut r, n, 1);
+        let c = random_mat(&mut r, 3, n);
+        let b = Mat::from_fn(n, 2, |i, j| if j == 0 { b1[(i, 0)] } else { b2[(i, 0)] });
+        let mut d = Mat::<f64>::zeros(3, 2);
+        d[(0, 0)] = 0.1;
+        d[(1, 1)] = 1.0;
+        d[(2, 0)] = 1.0;
+        Ss::new(a, b, c, d).unwrap()
+    }
+
+    fn dual(p: &Ss) -> Ss {
+        Ss::new(
+            p.a().transpose().to_owned(),
+            p.c().transpose().to_owned(),
+            p.b().transpose().to_owned(),
+            p.d().transpose().to_owned(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn exact_cases_are_detected() {
+        let p = df_plant(7, 4);
+        let sp = crate::SynthProblem { plant: &p, nmeas: 1, ncon: 1 };
+        let parts = crate::plant::partition(&sp).unwrap();
+        assert_eq!(super::exact_case(&parts), Some(super::ExactCase::Estimator));
+        let q = dual(&p);
+        let sq = crate::SynthProblem { plant: &q, nmeas: 1, ncon: 1 };
+        let parts = crate::plant::partition(&sq).unwrap();
+        assert_eq!(super::exact_case(&parts), Some(super::ExactCase::Control));
+        // D21 = [0 1] is not square: the general LMIs.
+        let g = plant(0, 3, 1.0);
+        let sg = crate::SynthProblem { plant: &g, nmeas: 1, ncon: 1 };
+        let parts = crate::plant::partition(&sg).unwrap();
+        assert_eq!(super::exact_case(&parts), None);
+        // A − B1·D21⁻¹·C2 unstable (large B1): not exact either.
+        let mut parts = crate::plant::partition(&sp).unwrap();
+        parts.b1 = Mat::from_fn(4, 1, |i, _| 1e3 * (i as f64 + 1.0));
+        parts.c2 = Mat::from_fn(1, 4, |_, j| -(j as f64 + 1.0));
+        parts.b2 = Mat::zeros(4, 1);
+        assert_eq!(super::exact_case(&parts), None);
+    }
+
+    #[test]
+    fn exact_estimator_case_agrees_with_riccati() {
+        for (seed, transpose) in [(1u64, false), (2, true)] {
+            let p0 = df_plant(seed, 4);
+            let p = if transpose { dual(&p0) } else { p0 };
+            let prob = HinfProblem { plant: &p, nmeas: 1, ncon: 1 };
+            let parts =
+                crate::plant::partition(&crate::SynthProblem { plant: &p, nmeas: 1, ncon: 1 })
+                    .unwrap();
+            assert!(super::exact_case(&parts).is_some(), "seed {seed}: not an exact case");
+            let ric = hinfsyn(&prob, &HinfOptions::default()).unwrap();
+            let lmi =
+                hinfsyn(&prob, &HinfOptions { method: HinfMethod::Lmi, ..HinfOptions::default() })
+                    .unwrap_or_else(|e| panic!("seed {seed}: {e} (Riccati γ = {})", ric.gamma));
+            assert!(
+                (lmi.gamma - ric.gamma).abs() <= 1e-2 * ric.gamma,
+                "seed {seed}: LMI {} vs Riccati {}",
+                lmi.gamma,
+                ric.gamma
+            );
+            assert!(is_stable(&lmi.closed_loop).unwrap());
+            let h = hinfnorm(&lmi.closed_loop, 1e-9).unwrap().norm;
+            assert!(h <= lmi.gamma * (1.0 + 1e-6), "seed {seed}: ‖F_l‖∞ = {h} > γ = {}", lmi.gamma);
+            // The dropped LMI's Riccati solution is exactly zero.
+            let zero = if transpose { &lmi.x_inf } else { &lmi.y_inf };
+            assert_eq!(super::frob(zero.as_ref()), 0.0);
+            assert_eq!(lmi.rho_xy, 0.0);
         }
     }
 

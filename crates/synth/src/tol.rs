@@ -248,3 +248,14 @@ pub const LMI_RECENTER_ROUNDS: usize = 3;
 /// The bound `R, S ⪯ bound·I` of the LMI method counts as active (it limits γ) when the
 /// largest eigenvalue of `R` or `S` reaches this fraction of it.
 pub const LMI_BOUND_ACTIVE: f64 = 0.5;
+
+/// `D21` (or `D12`) counts as square invertible for the LMI method's exact-estimator case
+/// (`hinf_lmi`) when `σ_min/σ_max` exceeds this (`√ε`): below it `B1·D21⁻¹` is not
+/// accurate enough to be used as the exact estimator injection.
+pub const LMI_EXACT_RCOND: f64 = 1.490_116_119_384_765_6e-8;
+
+/// `A − B1·D21⁻¹·C2` (or `A − B2·D12⁻¹·C1`) counts as stable for the exact-estimator case
+/// when every eigenvalue has real part `< −LMI_EXACT_STABILITY·(1 + ‖·‖_F)`: a margin of
+/// `10⁻¹⁰` relative keeps weight poles at `−10⁻³` (Skogestad's W1) stable while eigenvalues on
+/// the imaginary axis up to rounding (`~ε·‖A‖`, an uncontrollable integrator) are not.
+pub const LMI_EXACT_STABILITY: f64 = 1e-10;

@@ -273,16 +273,9 @@ fn benchmark_random_plants_n20_n50() {
 }
 
 /// Reference cases on which the LMI method does not meet [`LMI_GAMMA_REL`] yet, or too slowly
-/// for a test (issue #4):
-/// * `skogestad_ex2_11…` (W1² with a double pole at −10⁻³): the output-estimation part is
-///   singular — `D21 = 1` and `A − B1·D21⁻¹·C2` is stable, so the Riccati `Y∞` is exactly 0
-///   and the LMI variable `S = γ·Y∞⁻¹` is unbounded at the optimum (non-strict feasibility).
-///   A finite `S` that satisfies the `S`-LMI near γ_opt = 2.21 needs eigenvalues ≳ 10¹⁰ next
-///   to `R`'s ~1 (`R = γ·X∞⁻¹`, `X∞` spans 10⁻⁶…10⁷); the bound `R, S ⪯ LMI_BOUND·s·I` (s ≈
-///   100) cuts it off, and with a larger bound or after recentring clarabel stalls
-///   (`NumericalError`/`AlmostSolved`) at γ ≈ 1–2·10⁴, where the reconstructed controllers
-///   do not stabilize. The fix is to eliminate the `S`-LMI in this case (the problem is then
-///   a state-feedback LMI in `R` with the exact estimator `B1·D21⁻¹`), not done.
+/// for a test (issue #4). (`skogestad_ex2_11…`, once here, passes: `D21 = 1` and
+/// `A − B1·D21⁻¹·C2` stable make `Y∞ = 0` and `S` unbounded, and the LMI method now drops
+/// the `S`-LMI there and solves the full-information LMI with the exact estimator `B1·D21⁻¹`.)
 /// * `random_plant_n20…`: passes (γ = 31.86–32.00 vs 31.85, +0.05–0.5 %, stable,
 ///   ‖F_l‖∞ ≤ γ) but takes 39–68 s in the test profile on the shared 2-core machine (was
 ///   ~250 s): 3–4 γ-minimisation/strictness SDPs of 421 variables at ~4 s each and one
@@ -290,8 +283,7 @@ fn benchmark_random_plants_n20_n50() {
 ///   controller formulas instead of the controller SDP, not done.
 ///
 /// The SOURCE notes of `hinfsyn.json` report the same trouble for a cvxpy + clarabel LMI peer.
-const LMI_KNOWN_FAILURES: [&str; 2] =
-    ["skogestad_ex2_11_design2_augw_W1sq_W2", "random_plant_n20_m13_p13"];
+const LMI_KNOWN_FAILURES: [&str; 1] = ["random_plant_n20_m13_p13"];
 
 /// Relative tolerance of the LMI method's γ against the optimum (SLICOT `SB10AD`'s γ): the
 /// bounds on `R, S` and the controller reconstruction at a margin cost up to a few per mille
