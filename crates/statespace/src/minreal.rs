@@ -97,8 +97,9 @@ fn apply(a: &mut Mat<f64>, b: &mut Mat<f64>, z: &mut Mat<f64>, off: usize, u: Ma
 /// row or column is zero is left alone. Powers of 2 scale without rounding, so the result is
 /// exactly a realization of the same transfer matrix. The sweeps stop when none changes a
 /// scale, or after [`linalg::tol::BALANCE_MAX_SWEEPS`] (any scaling is valid: it only
-/// conditions the rank decisions that follow).
-fn equilibrate(
+/// conditions the rank decisions that follow). Also used by the PBH tests of
+/// [`crate::analysis::structure`] (with `C` empty, `0 × n`).
+pub(crate) fn equilibrate(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,

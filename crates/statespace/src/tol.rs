@@ -38,10 +38,17 @@ pub const ZEROS_RANK: f64 = 10.0 * EPS;
 /// `|β|` of a finite zero of a well-scaled system is `O(1)`.
 pub const INFINITE_EIGENVALUE: f64 = 100.0 * EPS;
 
-/// PBH rank test: `[A − λI, B]` (or `[A − λI; C]`) is rank deficient at the computed eigenvalue `λ`
-/// when its smallest singular value is `≤ PBH_RANK · n · max(1, ‖[A B]‖_F)`. The factor `1000·ε`
-/// covers the eigenvalue error `ε·‖A‖·κ(λ)` of moderately ill-conditioned simple eigenvalues;
+/// PBH rank test: `[A_s − λI, B_s]` (or `[A_s − λI; C_s]`) is rank deficient at the computed
+/// eigenvalue `λ` when its smallest singular value is `≤ PBH_RANK · n · max(1, ‖[A_s B_s]‖_F)`,
+/// where `(A_s, B_s)` is the pair after `TB01ID`-style diagonal equilibration
+/// (`analysis::structure`). The factor `1000·ε` covers the eigenvalue error `ε·‖A_s‖·κ(λ)` of
+/// moderately ill-conditioned simple eigenvalues (`σ_min` moves by at most `|δλ|`);
 /// defective uncontrollable eigenvalues (error `ε^{1/k}`) need a looser user tolerance.
+///
+/// Reason for the equilibration: the test is similarity invariant but this tolerance is not. With
+/// `‖[A B]‖_F` of the *unscaled* pair, states scaled by 10⁶–10⁹ (D-scaled plants in D-K
+/// iteration) push the tolerance to `~10⁻⁴`, above the `σ_min` of a weakly but truly
+/// controllable slow mode (dkit issues #4/#8).
 pub const PBH_RANK: f64 = 1000.0 * EPS;
 
 /// A matrix is singular for DC gain / frequency response when its smallest singular value (DC gain)

@@ -11,9 +11,22 @@
 //! complex matrix (faer's SVD), which, unlike the rank of the Kalman matrix
 //! `[B AB … Aⁿ⁻¹B]`, does not suffer from the growth of the powers of `A`. Stabilizability and
 //! detectability apply the same test only to the modes that are not stable.
+//!
+//! The test is invariant under a state similarity, so it is carried out on the pair after the
+//! diagonal equilibration of SLICOT `TB01ID` (Parlett–Reinsch sweeps on `[A B]`, powers of 2,
+//! exact; `crate::minreal`), after the states that are exactly uncontrollable by structure
+//! (a zero row of `[A B]` off the diagonal) have been isolated by permutation as in LAPACK
+//! `dgebal` (Parlett & Reinsch, *Numer. Math.* 13, 1969): both the eigenvalues (QR on the
+//! equilibrated `A`, whose error is `ε·‖A_s‖·κ(λ)` instead of `ε·‖A‖·κ(λ)`) and the rank
+//! tolerance (relative to
+//! `‖[A_s B_s]‖_F`) are taken on the equilibrated blocks. Without this, a plant whose states
+//! are scaled by 10⁶–10⁹ (the D-scaled plants of D-K iteration, dkit issues #4/#8) has a slow
+//! stable pole computed on the wrong side of the axis and a weakly but truly controllable slow
+//! mode declared uncontrollable by a tolerance proportional to the huge unscaled `‖A‖`.
 
 use crate::analysis::poles::{eigenvalues, frob, is_pole_stable};
 use crate::error::Result;
+use crate::minreal::equilibrate;
 use crate::model::{Ss, Time};
 use crate::tol;
 use faer::{Mat, MatRef, c64};
@@ -62,7 +75,10 @@ pub struct PbhTest {
     /// Every mode tested (all eigenvalues for controllability/observability, the non-stable
     /// ones for stabilizability/detectability), complex pairs both listed.
     pub modes: Vec<PbhMode>,
-    /// Rank tolerance: `tol::PBH_RANK · n · max(1, ‖[A B]‖_F)` (resp. `‖[A; C]‖_F`).
+    /// Rank tolerance: `tol::PBH_RANK · n_r · max(1, ‖[A_s B_s]‖_F)` (resp. `‖[A_s; C_s]‖_F`),
+    /// on the equilibrated blocks (see the module doc; `n_r` states remain after the exactly
+    /// uncontrollable ones are isolated by permutation, which are reported with
+    /// `sigma_min = 0`); `sigma_min` is measured on the same equilibrated realization.
     pub tol: f64,
     /// `true` when every tested mode passes.
     pub passed: bool,
@@ -83,19 +99,59 @@ enum Modes {
     Unstable(Time),
 }
 
+/// The permutation step of LAPACK `dgebal`, applied to `[A B]`: repeatedly takes out a state
+/// `i` whose row of `[A B]` is exactly zero outside the diagonal and the states already taken
+/// out. The taken-out set `D` spans a left-invariant subspace with `B_D = 0`, and `A_DD` is
+/// triangular in the order of removal, so each `a_ii`, `i ∈ D`, is an uncontrollable
+/// eigenvalue, found exactly; the other eigenvalues are those of `A_RR` (`A` is block
+/// triangular in the order `R, D`), whose controllability is that of `(A_RR, B_R)`.
+/// Returns `(R, D)` as state indices.
+///
+/// This matters before the equilibration: a state with a zero row cannot be balanced (its
+/// scale is free), so a huge coupling column `A_RD` (the scaled weight states of D-K iteration
+/// that `u` does not drive) would otherwise inflate `‖[A_s B_s]‖_F` and the rank tolerance.
+fn isolate_uncontrollable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> (Vec<usize>, Vec<usize>) {
+    let n = a.nrows();
+    let mut kept: Vec<usize> = (0..n).collect();
+    let mut isolated = Vec::new();
+    while let Some(pos) = kept.iter().position(|&i| {
+        kept.iter().all(|&j| j == i || a[(i, j)] == 0.0) && (0..b.ncols()).all(|k| b[(i, k)] == 0.0)
+    }) {
+        isolated.push(kept.remove(pos));
+    }
+    (kept, isolated)
+}
+
 /// PBH on `[A − λI, B]` for the selected eigenvalues of `A`.
+///
+/// Exactly uncontrollable states are first isolated by permutation
+/// ([`isolate_uncontrollable`]; reported with `sigma_min = 0`), then the rest of the pair is
+/// equilibrated (`T⁻¹AT`, `T⁻¹B`, `T` diagonal, powers of 2): eigenvalues, singular values and
+/// tolerance all refer to the equilibrated blocks.
 fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, which: Modes) -> Result<PbhTest> {
-    let (n, m) = (b.nrows(), b.ncols());
+    let tested = |l: c64| match which {
+        Modes::All => true,
+        Modes::Unstable(time) => !is_pole_stable(time, l),
+    };
+    let (kept, isolated) = isolate_uncontrollable(a, b);
+    let mut modes = Vec::new();
+    for &i in &isolated {
+        let l = c64::new(a[(i, i)], 0.0);
+        if tested(l) {
+            modes.push(PbhMode { eigenvalue: l, sigma_min: 0.0, passes: false });
+        }
+    }
+    let n = kept.len();
+    let m = b.ncols();
+    let a = Mat::<f64>::from_fn(n, n, |i, j| a[(kept[i], kept[j])]);
+    let b = Mat::<f64>::from_fn(n, m, |i, j| b[(kept[i], j)]);
+    let (a, b, _) = equilibrate(a.as_ref(), b.as_ref(), Mat::<f64>::zeros(0, n).as_ref());
+    let (a, b) = (a.as_ref(), b.as_ref());
     let norm = (frob(a).powi(2) + frob(b).powi(2)).sqrt();
     let tol = tol::PBH_RANK * n as f64 * norm.max(1.0);
     let eigs = eigenvalues(a, "eigenvalues of A (PBH test)")?;
-    let mut modes = Vec::new();
     for &l in eigs.iter().filter(|l| l.im >= 0.0) {
-        let tested = match which {
-            Modes::All => true,
-            Modes::Unstable(time) => !is_pole_stable(time, l),
-        };
-        if !tested {
+        if !tested(l) {
             continue;
         }
         let p = Mat::<c64>::from_fn(n, n + m, |i, j| {
@@ -123,7 +179,9 @@ fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, which: Modes) -> Result<PbhTest> 
 /// uncontrollable modes.
 ///
 /// # Tolerances
-/// `[A − λI, B]` is rank deficient when `σ_min ≤ tol::PBH_RANK · n · max(1, ‖[A B]‖_F)`.
+/// `[A_s − λI, B_s]` is rank deficient when `σ_min ≤ tol::PBH_RANK · n · max(1, ‖[A_s B_s]‖_F)`,
+/// where `(A_s, B_s) = (T⁻¹AT, T⁻¹B)` is the `TB01ID`-style diagonal equilibration of the pair
+/// (the test is invariant under this similarity; see the module doc).
 ///
 /// # Errors
 /// [`crate::SsError::Linalg`] if the eigenvalue or singular value computation fails.
