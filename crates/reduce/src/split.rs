@@ -9,7 +9,9 @@
 //! antistable ones. Since their spectra are disjoint the Sylvester equation has a unique
 //! solution, and the state transformation `x = Z [[I, X], [0, I]] x̃` makes `A`
 //! block-diagonal, so the two blocks are decoupled systems whose sum is `G`:
-//! `G_s = (T₁₁, B̃₁, C̃₁, D)`, `G_u = (T₂₂, B̃₂, C̃₂, 0)`.
+//! `G_s = (T₁₁, B̃₁, C̃₁, D)`, `G_u = (T₂₂, B̃₂, C̃₂, 0)`. The realization is balanced
+//! first (LAPACK `dgebal`-style permutation and powers-of-2 scaling, an exact similarity), so
+//! the Schur form and the boundary test see the matrix's own scale, not a realization's.
 //!
 //! # References
 //!
@@ -69,6 +71,17 @@ pub(crate) fn split_abc(
     time: Time,
 ) -> Result<SplitParts, ReduceError> {
     let n = a.nrows();
+    // Balance first (a diagonal-and-permutation similarity, exact in floating point): the
+    // parts are realized in the balanced coordinates, and the boundary margin is relative to
+    // the balanced ‖A‖₁, the size that actually bounds the eigenvalues' rounding error. A
+    // badly scaled controller (‖A‖₁ ~ 1e10 from D-K iteration) otherwise calls a pole at
+    // −1e-5 "on the axis".
+    let bal = linalg::balance::balance(a, linalg::balance::BalanceJob::Both)?;
+    let (t_inv, t_fwd) = (bal.similarity_inverse(), bal.similarity());
+    let a = bal.a.as_ref();
+    let b_bal = &t_inv * b;
+    let c_bal = c * &t_fwd;
+    let (b, c) = (b_bal.as_ref(), c_bal.as_ref());
     let mut schur = linalg::schur::real_schur(a)?;
     let margin = BOUNDARY_FACTOR * n as f64 * EPS * linalg::cond::norm1(a).max(1.0);
     let (dist, boundary): (fn(faer::c64) -> f64, &'static str) = match time {

@@ -28,7 +28,9 @@ pub const HSV_EQUAL_FACTOR: f64 = 10.0;
 
 /// Stability-boundary test of the stable/antistable splitting: a pole with
 /// `|Re λ| ≤ BOUNDARY_FACTOR · n · ε · max(1, ‖A‖₁)` (continuous) or
-/// `||λ| − 1| ≤ BOUNDARY_FACTOR · n · ε · max(1, ‖A‖₁)` (discrete) is on the boundary.
+/// `||λ| − 1| ≤ BOUNDARY_FACTOR · n · ε · max(1, ‖A‖₁)` (discrete) is on the boundary, with
+/// `A` balanced first (`linalg::balance`, permutation and powers-of-2 scaling: the norm that
+/// bounds the Schur form's rounding, not that of an arbitrarily scaled realization).
 ///
 /// A backward-stable Schur form moves simple eigenvalues by about `n·ε·‖A‖`; the factor
 /// 100 is the margin `statespace`'s own stability test uses (`100·ε·‖A‖_F`), so a system

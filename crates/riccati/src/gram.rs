@@ -31,8 +31,20 @@ pub(crate) enum Region {
     Discrete,
 }
 
+/// `‖A_b‖₁` of the balanced `A_b = T⁻¹AT` (`linalg::balance`, permutation and powers-of-2
+/// scaling): the scale that bounds the eigenvalues' rounding, independent of how the states
+/// happen to be scaled (D-K iteration's controllers have `‖A‖₁ ~ 1e10` but `‖A_b‖₁ ~ 1e5`).
+/// Falls back to `‖A‖₁` if balancing fails (non-finite entries are rejected later anyway).
+pub(crate) fn balanced_norm1(a: MatRef<'_, f64>) -> f64 {
+    match linalg::balance::balance(a, linalg::balance::BalanceJob::Both) {
+        Ok(b) => linalg::cond::norm1(b.a.as_ref()),
+        Err(_) => linalg::cond::norm1(a),
+    }
+}
+
 /// Errors with [`RiccatiError::Unstable`] (naming the eigenvalue farthest outside) unless
-/// every eigenvalue is inside the region by `STABILITY_FACTOR · n · ε · ‖A‖₁`.
+/// every eigenvalue is inside the region by `STABILITY_FACTOR · n · ε · anorm`; callers pass
+/// [`balanced_norm1`] of `A`.
 pub(crate) fn check_stable(eigs: &[c64], anorm: f64, region: Region) -> Result<(), RiccatiError> {
     let n = eigs.len();
     let tol = STABILITY_FACTOR * n as f64 * EPS * anorm.max(EPS);
@@ -90,7 +102,7 @@ fn gramian(
         (a.to_owned(), f * f.transpose())
     };
     let schur = linalg::schur::real_schur(aa.as_ref())?;
-    check_stable(&schur.eigenvalues(), linalg::cond::norm1(a), region)?;
+    check_stable(&schur.eigenvalues(), balanced_norm1(a), region)?;
     let (x, sep, near_singular) = match region {
         Region::Continuous => crate::lyap_bartels_stewart::solve_with_schur(
             schur.t.as_ref(),

@@ -150,7 +150,7 @@ fn factor(
         Kind::Continuous => crate::gram::Region::Continuous,
         Kind::Discrete => crate::gram::Region::Discrete,
     };
-    crate::gram::check_stable(&eigs, linalg::cond::norm1(a), region)?;
+    crate::gram::check_stable(&eigs, crate::gram::balanced_norm1(a), region)?;
     let margin = eigs
         .iter()
         .map(|l| match kind {

@@ -106,9 +106,10 @@ pub const NEWTON_FULL_STEP: f64 = 0.1;
 /// distinction.
 pub const NEWTON_LINE_SEARCH_GRID: usize = 64;
 
-/// Stability test of `A` for Gramians: `Re λ ≥ −STABILITY_FACTOR · n · ε · ‖A‖₁` (continuous)
-/// or `|λ| ≥ 1 − STABILITY_FACTOR · n · ε · ‖A‖₁` (discrete) counts as unstable, since the
-/// Lyapunov equation is then singular to working precision.
+/// Stability test of `A` for Gramians: `Re λ ≥ −STABILITY_FACTOR · n · ε · ‖A_b‖₁` (continuous)
+/// or `|λ| ≥ 1 − STABILITY_FACTOR · n · ε · ‖A_b‖₁` (discrete) counts as unstable, since the
+/// Lyapunov equation is then singular to working precision; `A_b` is `A` balanced (diagonal
+/// and permutation similarity), so the test does not depend on the scaling of the states.
 pub const STABILITY_FACTOR: f64 = 10.0;
 
 /// Resolves an optional user tolerance: a value `≤ 0` (or NaN) selects the `default`.
