@@ -178,3 +178,14 @@ pub const GAUSS_LEGENDRE_NEWTON: f64 = 4.0 * EPS;
 /// own size); 1000·ε allows condition numbers up to 10³ beyond that. The floor `1` treats
 /// eigenvalues within `STABILITY` of `s = 0` (`z = 1`) as exact integrators.
 pub const STABILITY: f64 = 1000.0 * EPS;
+
+// ---- schur/hamiltonian_eig (Van Loan's square-reduced method) ----
+
+/// Largest relative departure `‖H − H_ham‖_F / ‖H‖_F` from Hamiltonian structure, per unit
+/// of the order `2n`, that [`crate::schur::hamiltonian_eigenvalues`] accepts (it then works
+/// on the nearest Hamiltonian matrix `H_ham`). A matrix assembled as `[[A, G], [Q, −Aᵀ]]`
+/// with `G = BBᵀ`, `Q = CᵀC` from floating-point products is symmetric only to about
+/// `n·ε·‖B‖²`; `100·ε` per unit of order leaves a wide margin for that, while anything
+/// larger is not a Hamiltonian matrix perturbed by rounding, and projecting it would change
+/// its eigenvalues by more than the method's own error.
+pub const HAMILTONIAN_DEPARTURE: f64 = 100.0 * EPS;

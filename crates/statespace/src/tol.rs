@@ -178,3 +178,26 @@ pub const HINF_REFINE_STEPS: usize = 60;
 /// small fraction of one `O(n³)` Hamiltonian eigenvalue problem, and usually put the start
 /// within the peak's basin so that the first Hamiltonian already certifies the bound.
 pub const HINF_GRID_POINTS: usize = 32;
+
+/// Safety factor `c` of the doubtful zone of the square-reduced imaginary-axis test of
+/// `hinfnorm`: with `band = HINF_IMAG_AXIS·‖H‖_F`, the square-reduced eigenvalues of `H(γ)`
+/// are recomputed by the unstructured QR when some `λ` has `band < |Re λ| ≤ band + c·δλ`,
+/// `δλ = δμ/max(|λ|, √δμ)`, `δμ = ε‖H‖_F²·κ(μ)` (`linalg`'s
+/// `HamiltonianEigenvalues::error_bound`, `κ(μ)` the eigenvalue condition number of `μ = λ²`
+/// in `W₁₁`). Reason: Van Loan's method computes `μ` with a backward error `O(ε‖H‖²)` (it
+/// works on `H²`), so `|δλ| ≈ |δμ|/(2|λ|)`; the first-order bound omits the `O(n)` growth
+/// factors of forming `H²` and of the reduction, and `c = 10` covers them (measured on
+/// random Hamiltonians of order ≤ 30: actual error ≤ 1.0·δλ, see `linalg`'s proptest). A missed
+/// imaginary eigenvalue would certify a wrong upper bound; an unnecessary fallback only costs
+/// one unstructured solve.
+pub const HINF_SQUARE_REDUCED_BAND: f64 = 10.0;
+
+/// Condition-number screen of the square-reduced imaginary-axis test of `hinfnorm` (see
+/// [`HINF_SQUARE_REDUCED_BAND`]): the `O(n²)` condition number `κ(μ)` is computed only for
+/// eigenvalues that could be doubtful with `κ(μ) = 1/√ε ≈ 6.7·10⁷`; the others are decided
+/// as they are. Reason: an eigenvalue with `κ > 1/√ε` has an error above `√ε‖H‖`, the
+/// imaginary-axis band [`HINF_IMAG_AXIS`] itself, even with the backward-stable unstructured
+/// QR (`ε‖H‖κ`), so the unstructured test cannot decide it either; below the screen the
+/// structured test is as reliable as the unstructured one. Computing `κ(μ)` for all `n`
+/// eigenvalues would cost as much as the square-reduced method itself at `n = 200`.
+pub const HINF_SQUARE_REDUCED_MAX_CONDITION: f64 = 6.710_886_4e7;

@@ -32,6 +32,7 @@
 mod aed;
 mod complex;
 mod francis;
+mod hamiltonian_eig;
 mod hessenberg;
 mod multishift;
 mod reorder;
@@ -40,6 +41,9 @@ mod standardize;
 mod via_qz;
 
 pub use complex::{ComplexSchur, complex_schur, reorder_complex_schur, swap_adjacent_complex};
+pub use hamiltonian_eig::{
+    HamiltonianEigenvalues, hamiltonian_eigenvalues, hessenberg_eigenvalues,
+};
 pub use reorder::{reorder_real_schur, swap_adjacent_blocks};
 
 use crate::LinalgError;

@@ -24,19 +24,23 @@
 //!
 //! 1. Lower bound `γ_lb = max σ̄(G(jω))` over `ω ∈ {0, ∞}`, Bruinsma & Steinbuch's pole-based
 //!    test frequency, and the damped frequencies `|Im λ|` of the most lightly damped poles (a
-//!    test point on every dominant resonance); the best resonance is then refined by a
-//!    golden-section search within its half-power width `|Re λ|`. A coarse logarithmic grid
+//!    test point on every dominant resonance); the best resonance is then refined by Brent's
+//!    parabolic/golden-section search (Brent 1973) within its half-power width `|Re λ|`. A
+//!    coarse logarithmic grid
 //!    ([`tol::HINF_GRID_POINTS`] points) adds candidates for broad peaks away from resonances.
 //! 2. With `γ = (1 + 2·tol)·γ_lb`, compute the eigenvalues of `H(γ)` and keep the purely
 //!    imaginary ones `jω₁ < … < jω_k` (`ωᵢ ≥ 0`). None: `γ` is an upper bound, stop.
 //! 3. Otherwise the intervals `[ωᵢ, ωᵢ₊₁]` contain the frequencies where `σ̄ > γ`; evaluate
-//!    `σ̄` at all midpoints, set `γ_lb` to the largest value (refined by golden-section search
+//!    `σ̄` at all midpoints, set `γ_lb` to the largest value (refined by Brent's search
 //!    inside its interval) and go to 2.
 //!
 //! Near a peak the midpoints converge quadratically to the peak frequency, so a few (2–5)
 //! eigenvalue problems of order `2n` suffice; with the local refinement (cheap: `O(n²)` per
-//! point on the Hessenberg form) the first or second one usually certifies the bound. `R⁻¹` and `S⁻¹` are formed from the SVD of `D`
-//! with `γ² − σᵢ² = (γ − σᵢ)(γ + σᵢ)`, which is exact to rounding even when `γ ≈ σ̄(D)`.
+//! point on the Hessenberg form) the first or second one usually certifies the bound (on the
+//! peer benchmark's random models, n = 50–200, the first one always did:
+//! `examples/hinf_profile.rs`). The poles come from the Hessenberg form that the frequency
+//! evaluations use anyway ([`linalg::schur::hessenberg_eigenvalues`]). `R⁻¹` and `S⁻¹` are
+//! formed from the SVD of `D` with `γ² − σᵢ² = (γ − σᵢ)(γ + σᵢ)`, which is exact to rounding even when `γ ≈ σ̄(D)`.
 //!
 //! Discrete-time models are mapped to continuous time by the bilinear (Cayley) transform
 //! `z = (1 + s)/(1 − s)`, which maps the unit circle onto the imaginary axis and preserves the
@@ -50,11 +54,16 @@
 //!
 //! `lower` is always an attained value `σ̄(G(jω_peak))` (computed by Laub's Hessenberg method
 //! and an SVD, backward stable); `upper` is certified by the absence of imaginary eigenvalues
-//! of `H(upper)` under the tolerance [`tol::HINF_IMAG_AXIS`]. The eigenvalues come from
-//! dkit's real QR algorithm without Schur vectors ([`linalg::schur::real_schur_eigenvalues`]:
-//! double-shift, or multishift with aggressive early deflation from order 250; unstructured,
-//! backward stable; measured 1.0–2.7× faster than faer's `eigenvalues()` at order 100–400,
-//! `cargo run --release -p linalg --example schur_kernels`). Lightly damped modes are safe: the
+//! of `H(upper)` under the tolerance [`tol::HINF_IMAG_AXIS`]. The eigenvalues come from Van
+//! Loan's square-reduced method ([`linalg::schur::hamiltonian_eigenvalues`]: `H²` reduced by
+//! symplectic orthogonal transformations, then an `n×n` instead of a `2n×2n` Hessenberg QR;
+//! measured 0.48–0.55× the time of the unstructured QR at n = 50–200), whose error on a small
+//! eigenvalue is `ε‖H‖²κ(μ)/|λ|` instead of `ε‖H‖κ(λ)`. Where that error could move an
+//! eigenvalue across the imaginary-axis band (the test of [`tol::HINF_SQUARE_REDUCED_BAND`],
+//! with the eigenvalue condition numbers of `μ = λ²`), the eigenvalues are recomputed by the
+//! backward-stable unstructured QR ([`linalg::schur::real_schur_eigenvalues`]), so the
+//! certificate is as reliable as with the unstructured QR alone; [`HinfNorm::unstructured_solves`]
+//! counts those fallbacks (none on the peer benchmark's models). Lightly damped modes are safe: the
 //! Hamiltonian's eigenvalues near such a mode have `|Re λ| ≈ ζω`, far outside the rounding
 //! band unless the mode is itself within rounding of the axis (which the stability test reports
 //! as an infinite norm).
@@ -89,6 +98,11 @@ pub struct HinfNorm {
     /// Upper bound: the last `γ` whose Hamiltonian had no imaginary eigenvalue,
     /// `upper ≤ (1 + 2·rel_tol)·lower`.
     pub upper: f64,
+    /// How many of the `iterations` eigenvalue problems were solved twice: the square-reduced
+    /// method's verdict on the imaginary axis was doubtful (an eigenvalue within its error
+    /// bound of the axis band, [`tol::HINF_SQUARE_REDUCED_BAND`]), so the eigenvalues were
+    /// recomputed by the unstructured QR.
+    pub unstructured_solves: usize,
 }
 
 /// H∞ norm `‖G‖∞ = sup_ω σ̄(G(jω))` (continuous) or `sup_θ σ̄(G(e^{jθ}))` (discrete) of a
@@ -154,11 +168,16 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
     if n == 0 {
         return Ok(flat(sd));
     }
-    let poles = poles(sys)?;
+    // The poles from the Hessenberg form that the frequency evaluations need anyway: one
+    // Hessenberg reduction instead of two, and dkit's QR kernel.
+    let hr = HessenbergRealization::new(sys)?;
+    let poles = match linalg::schur::hessenberg_eigenvalues(hr.h.as_ref()) {
+        Ok(p) => p,
+        Err(_) => poles(sys)?,
+    };
     if let Some(peak_frequency) = boundary_pole(sys.time(), &poles) {
         return Ok(infinite(peak_frequency));
     }
-    let hr = HessenbergRealization::new(sys)?;
     match sys.time() {
         Time::Continuous => {
             let eval = |w: f64| -> Result<f64> {
@@ -191,7 +210,14 @@ pub fn hinfnorm(sys: &Ss, rel_tol: f64) -> Result<HinfNorm> {
 /// The result for a flat response `σ̄(G(jω)) = value` (no states, no inputs or outputs, or
 /// `G ≡ 0`): known exactly, without iterations.
 fn flat(value: f64) -> HinfNorm {
-    HinfNorm { norm: value, peak_frequency: 0.0, iterations: 0, lower: value, upper: value }
+    HinfNorm {
+        norm: value,
+        peak_frequency: 0.0,
+        iterations: 0,
+        lower: value,
+        upper: value,
+        unstructured_solves: 0,
+    }
 }
 
 /// The result for a model that is not stable.
@@ -202,6 +228,7 @@ fn infinite(peak_frequency: f64) -> HinfNorm {
         iterations: 0,
         lower: f64::INFINITY,
         upper: f64::INFINITY,
+        unstructured_solves: 0,
     }
 }
 
@@ -317,21 +344,61 @@ impl Hamiltonian {
         h
     }
 
-    /// The nonnegative frequencies `ω` with `jω` an eigenvalue of `H(γ)`, sorted.
-    fn imaginary_frequencies(&self, gamma: f64) -> Result<Vec<f64>> {
+    /// The nonnegative frequencies `ω` with `jω` an eigenvalue of `H(γ)`, sorted, and whether
+    /// the unstructured QR had to be used.
+    ///
+    /// The eigenvalues come from Van Loan's square-reduced method
+    /// ([`linalg::schur::hamiltonian_eigenvalues`], about half the time of the unstructured QR
+    /// of order `2n`), whose error on an eigenvalue `λ = ±√μ` is about
+    /// `ε‖H‖²·κ(μ)/|λ|` instead of `ε‖H‖·κ(λ)`. An eigenvalue counts as imaginary when
+    /// `|Re λ| ≤ band = HINF_IMAG_AXIS·‖H‖_F`, as before. The verdict is *doubtful* when some
+    /// eigenvalue outside the band is within its structured error bound of it:
+    /// `band < |Re λ| ≤ band + HINF_SQUARE_REDUCED_BAND · δλ`, with
+    /// `δλ = δμ/max(|λ|, √δμ)`, `δμ = ε‖H‖_F²·κ(μ)` and `κ(μ)` the eigenvalue condition number
+    /// of `μ = λ²` in `W₁₁` ([`linalg::schur::HamiltonianEigenvalues::error_bound`]; the
+    /// near-double `μ` pair at a peak is ill-conditioned, and `κ(μ)` says by how much; the
+    /// `O(n²)` `κ(μ)` is only computed for eigenvalues that pass the screen with
+    /// `κ = HINF_SQUARE_REDUCED_MAX_CONDITION`). Then a true
+    /// imaginary eigenvalue may have been pushed off the axis, which would turn into a wrong
+    /// certificate, so the eigenvalues are recomputed by the backward-stable unstructured QR
+    /// ([`linalg::schur::real_schur_eigenvalues`]). Eigenvalues put *into* the band by the
+    /// structured error are harmless: they only add test frequencies, and `σ̄` is evaluated
+    /// exactly there.
+    fn imaginary_frequencies(&self, gamma: f64) -> Result<(Vec<f64>, bool)> {
         let h = self.matrix(gamma);
         let n2 = h.nrows();
-        let eigs = linalg::schur::real_schur_eigenvalues(h.as_ref()).map_err(|_| {
-            SsError::NoConvergence {
-                what: format!("eigenvalues of the H∞ Hamiltonian ({n2}×{n2}, γ = {gamma})"),
-            }
-        })?;
-        let band = tol::HINF_IMAG_AXIS * h.norm_l2();
+        let nh = h.norm_l2();
+        let band = tol::HINF_IMAG_AXIS * nh;
+        let structured = linalg::schur::hamiltonian_eigenvalues(h.as_ref())
+            .ok()
+            .filter(|s| !square_reduced_doubtful(s, band));
+        let unstructured = structured.is_none();
+        let eigs = match structured {
+            Some(s) => s.eigenvalues,
+            None => linalg::schur::real_schur_eigenvalues(h.as_ref()).map_err(|_| {
+                SsError::NoConvergence {
+                    what: format!("eigenvalues of the H∞ Hamiltonian ({n2}×{n2}, γ = {gamma})"),
+                }
+            })?,
+        };
         let mut w: Vec<f64> =
             eigs.iter().filter(|l| l.re.abs() <= band && l.im >= 0.0).map(|l| l.im).collect();
         w.sort_by(f64::total_cmp);
-        Ok(w)
+        Ok((w, unstructured))
     }
+}
+
+/// `true` when the square-reduced eigenvalues `s` cannot decide the imaginary-axis test with
+/// band `band` (see [`Hamiltonian::imaginary_frequencies`]).
+fn square_reduced_doubtful(s: &linalg::schur::HamiltonianEigenvalues, band: f64) -> bool {
+    let c = tol::HINF_SQUARE_REDUCED_BAND;
+    s.eigenvalues.chunks(2).enumerate().any(|(k, pair)| {
+        let dist = pair[0].re.abs();
+        // Screen with κ = HINF_SQUARE_REDUCED_MAX_CONDITION before the O(n²) κ(μ).
+        dist > band
+            && dist <= band + c * s.error_bound_for(k, tol::HINF_SQUARE_REDUCED_MAX_CONDITION)
+            && dist <= band + c * s.error_bound(k)
+    })
 }
 
 /// Bilinear transform of a discrete model to a continuous one with the same norm (see the
@@ -393,47 +460,100 @@ fn test_frequencies(poles: &[c64]) -> Vec<(f64, f64)> {
     w
 }
 
-/// Golden-section search for a local maximum of `f` on `[lo, hi]`, returning the best point
-/// seen if it beats `(best, best_w)`. Stops when the bracket is narrower than
-/// [`tol::HINF_REFINE_WIDTH`]` · max(|ω|, width₀·ε)` or after [`tol::HINF_REFINE_STEPS`]
-/// evaluations. Every value returned is an attained `σ̄`, so this only ever tightens the lower
-/// bound.
+/// Brent's method (parabolic interpolation safeguarded by golden-section steps) for a local
+/// maximum of `f` on `[lo, hi]`, returning the best point seen if it beats `(best, best_w)`.
+/// Stops when the bracket around the best point is within `±2·tol₁`,
+/// `tol₁ = `[`tol::HINF_REFINE_WIDTH`]` · (hi − lo) + 2ε|ω|`, or after
+/// [`tol::HINF_REFINE_STEPS`] evaluations. The brackets are about as wide as the peak (a
+/// resonance's `±2|Re λ|`, or an interval where `σ̄ > γ`), and `σ̄` is quadratic at a peak on
+/// that scale, so `ω` to `√ε` of the bracket gives the peak value to `O(ε)` relative (a
+/// tolerance relative to `|ω|` instead would leave `(√ε·ω/width)²`, i.e. `2·10⁻¹⁰` for a
+/// resonance with `ζ = 10⁻³`); the `2ε|ω|` term keeps the steps above the spacing of floats.
+/// The parabolic steps converge superlinearly (10–11 evaluations to the peak value's last
+/// bits on resonances with `ζ = 10⁻³…0.3`, unit test below, where a golden-section search
+/// needs about 37 to shrink the bracket by `√ε`).
+/// Every value returned is an attained `σ̄`, so this only ever tightens the lower bound.
+///
+/// Reference: R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall
+/// 1973, ch. 5 (procedure `localmin`), applied to `−σ̄`.
 fn refine(
     f: &mut impl FnMut(f64) -> Result<f64>,
     lo: f64,
     hi: f64,
-    mut best: f64,
-    mut best_w: f64,
+    best: f64,
+    best_w: f64,
 ) -> Result<(f64, f64)> {
     let lo = lo.max(0.0);
     if !(hi.is_finite() && hi > lo) {
         return Ok((best, best_w));
     }
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    // Golden-section fraction (3 − √5)/2.
+    let golden = 0.5 * (3.0 - 5f64.sqrt());
+    let abs_tol = tol::HINF_REFINE_WIDTH * (hi - lo);
     let (mut a, mut b) = (lo, hi);
-    let mut x1 = b - ratio * (b - a);
-    let mut x2 = a + ratio * (b - a);
-    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
+    // Minimise g = −σ̄: x the best point, w the second best, v the previous w.
+    let mut x = a + golden * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut gx = -f(x)?;
+    let (mut gw, mut gv) = (gx, gx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
     for _ in 0..tol::HINF_REFINE_STEPS {
-        if (b - a) <= tol::HINF_REFINE_WIDTH * x1.abs().max(x2.abs()) {
+        let m = 0.5 * (a + b);
+        let tol1 = abs_tol + 2.0 * tol::EPS * x.abs();
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
             break;
         }
-        if f1 >= f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - ratio * (b - a);
-            f1 = f(x1)?;
+        let mut golden_step = true;
+        if e.abs() > tol1 {
+            // Parabola through (v, gv), (w, gw), (x, gx).
+            let r = (x - w) * (gx - gv);
+            let mut q = (x - v) * (gx - gw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_old = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if x < m { tol1 } else { -tol1 };
+                }
+                golden_step = false;
+            }
+        }
+        if golden_step {
+            e = if x < m { b - x } else { a - x };
+            d = golden * e;
+        }
+        let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let gu = -f(u)?;
+        if gu <= gx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, gv, w, gw, x, gx) = (w, gw, x, gx, u, gu);
         } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + ratio * (b - a);
-            f2 = f(x2)?;
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if gu <= gw || w == x {
+                (v, gv, w, gw) = (w, gw, u, gu);
+            } else if gu <= gv || v == x || v == w {
+                (v, gv) = (u, gu);
+            }
         }
     }
-    for (v, x) in [(f1, x1), (f2, x2)] {
-        if v > best {
-            (best, best_w) = (v, x);
-        }
-    }
-    Ok((best, best_w))
+    Ok(if -gx > best { (-gx, x) } else { (best, best_w) })
 }
 
 /// The γ iteration on the continuous-time problem; `eval(ω_c)` is `σ̄` at continuous
@@ -500,6 +620,7 @@ fn iterate(
         }
     }
     let mut iterations = 0;
+    let mut unstructured_solves = 0;
     loop {
         if lower.is_infinite() {
             return Ok(infinite(to_freq(peak)));
@@ -513,7 +634,8 @@ fn iterate(
             });
         }
         iterations += 1;
-        let w = ham.imaginary_frequencies(gamma)?;
+        let (w, unstructured) = ham.imaginary_frequencies(gamma)?;
+        unstructured_solves += usize::from(unstructured);
         let mut best = lower;
         let mut best_w = peak;
         let mut best_pair = None;
@@ -536,6 +658,7 @@ fn iterate(
                 iterations,
                 lower,
                 upper: gamma,
+                unstructured_solves,
             });
         }
         (lower, peak) = (best, best_w);
@@ -740,6 +863,89 @@ mod tests {
             .fold(0.0_f64, |x, l| x.max(l.norm()));
         let scale = r.random_range(0.3..0.97) / rho.max(1e-3);
         &a * scale
+    }
+
+    /// `diag(g₁, g₂, g₃)`: a dominant resonance `g₁` (ζ₁, ω₁), a second lightly damped
+    /// resonance `g₂` (ζ₂, ω₂) below it, and a fast first-order lag `k/(s/p + 1)` that makes
+    /// `‖H(γ)‖` large next to the slow eigenvalues.
+    fn slow_and_fast(z1: f64, w1: f64, z2: f64, w2: f64, k: f64, p: f64) -> Ss {
+        let a = Mat::from_fn(5, 5, |i, j| match (i, j) {
+            (0, 1) => 1.0,
+            (1, 0) => -w1 * w1,
+            (1, 1) => -2.0 * z1 * w1,
+            (2, 3) => 1.0,
+            (3, 2) => -w2 * w2,
+            (3, 3) => -2.0 * z2 * w2,
+            (4, 4) => -p,
+            _ => 0.0,
+        });
+        let b = Mat::from_fn(5, 3, |i, j| match (i, j) {
+            (1, 0) | (3, 1) => 1.0,
+            (4, 2) => p,
+            _ => 0.0,
+        });
+        let c = Mat::from_fn(3, 5, |i, j| match (i, j) {
+            (0, 0) => w1 * w1,
+            (1, 2) => w2 * w2,
+            (2, 4) => k,
+            _ => 0.0,
+        });
+        Ss::new(a, b, c, Mat::zeros(3, 3)).unwrap()
+    }
+
+    /// Brent's search finds a resonance peak to the last bits with few evaluations, also for a
+    /// peak at the end of the bracket (ω = 0).
+    #[test]
+    fn brent_refinement_is_accurate_and_cheap() {
+        for (zeta, lo, hi) in [(0.05, 0.9, 1.1), (1e-3, 0.99, 1.01), (0.3, 0.5, 1.2)] {
+            let mut count = 0;
+            let mut f = |w: f64| -> Result<f64> {
+                count += 1;
+                Ok(1.0 / c64::new(1.0 - w * w, 2.0 * zeta * w).norm())
+            };
+            let (best, w) = refine(&mut f, lo, hi, 0.0, 0.0).unwrap();
+            let want = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt());
+            assert!((best - want).abs() <= 1e-13 * want, "ζ = {zeta}: {best} vs {want} at {w}");
+            assert!(count <= 25, "ζ = {zeta}: {count} evaluations");
+        }
+        // Monotone decreasing from ω = 0: the maximum is at the left end.
+        let mut count = 0;
+        let mut f = |w: f64| -> Result<f64> {
+            count += 1;
+            Ok(1.0 / (1.0 + w * w).sqrt())
+        };
+        let (best, w) = refine(&mut f, 0.0, 2.0, 0.0, 0.0).unwrap();
+        assert!((best - 1.0).abs() <= 1e-14 && w < 1e-7, "{best} at {w}");
+        assert!(count <= 60, "{count} evaluations");
+        // An empty or infinite bracket changes nothing.
+        let mut g = |_: f64| -> Result<f64> { Ok(1.0) };
+        assert_eq!(refine(&mut g, 1.0, 1.0, 0.5, 3.0).unwrap(), (0.5, 3.0));
+        assert_eq!(refine(&mut g, 1.0, f64::INFINITY, 0.5, 3.0).unwrap(), (0.5, 3.0));
+    }
+
+    /// The square-reduced eigenvalues with the unstructured fallback: slow resonances next to
+    /// a fast lag (‖H(γ)‖ ≫ the slow eigenvalues, where Van Loan's method loses accuracy).
+    /// The norm is analytic, `max(peak(ζ₁), peak(ζ₂), k)`, whichever path decided the
+    /// certificate; `p = 10³, ζ₂ = 0.03` pins a case whose square-reduced verdict is doubtful
+    /// (measured: both eigenvalue problems fall back).
+    #[test]
+    fn square_reduced_with_fallback_is_exact_on_slow_and_fast_modes() {
+        let peak = |z: f64| 1.0 / (2.0 * z * (1.0 - z * z).sqrt());
+        let mut fallbacks = 0;
+        for p in [1e2, 1e3, 1e5] {
+            for z2 in [1e-3, 0.03] {
+                let g = slow_and_fast(0.01, 0.01, z2, 0.02, 5.0, p);
+                let h = hinfnorm(&g, 0.0).unwrap();
+                let want = peak(0.01).max(peak(z2)).max(5.0);
+                assert!((h.norm - want).abs() <= 1e-9 * want, "p = {p}, ζ₂ = {z2}: {h:?}");
+                assert!(h.upper >= want * (1.0 - 1e-15), "p = {p}, ζ₂ = {z2}: {h:?}");
+                assert!(h.unstructured_solves <= h.iterations);
+                if p == 1e3 && z2 == 0.03 {
+                    fallbacks = h.unstructured_solves;
+                }
+            }
+        }
+        assert!(fallbacks >= 1, "the doubtful case no longer falls back");
     }
 
     proptest! {
