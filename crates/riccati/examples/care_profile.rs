@@ -5,11 +5,15 @@
 //! Run single-threaded in release mode:
 //! `RAYON_NUM_THREADS=1 cargo run --release -p riccati --example care_profile`.
 //! Output (stderr): per size the best of several runs of each stage in milliseconds — forming
-//! and balancing the Hamiltonian, the real Schur form (Hessenberg reduction + QR iteration),
-//! the reordering, the solve for `X`, one residual evaluation and one Newton step (an `n×n`
-//! Schur form plus a Lyapunov solve), the `n×n` Schur form alone and the closed-loop poles
-//! (`care` computes them) — next to the whole `care` call, its number of Newton steps and
-//! the relative residual after 0–3 Newton steps.
+//! the Hamiltonian, the real Schur form (Hessenberg reduction + QR iteration), the reordering,
+//! the solve for `X`, one residual evaluation — next to the whole `care` call, `care` without
+//! refinement, their difference (the Newton refinement: residual evaluations, the line
+//! search and the Lyapunov solve on the Hamiltonian's `T₁₁`), its number of Newton steps and
+//! the relative residual after 0–3 Newton steps. For comparison it also times what `care`
+//! no longer does on these problems: a full `lyap` of the closed loop (an `n×n` Schur form,
+//! the recursive Lyapunov kernel and the `sep` estimate), the `n×n` Schur form alone (the
+//! exact Newton step's, replaced by the step on `T₁₁`) and the closed-loop poles (taken from
+//! `T₁₁`, see `riccati::tol::CLOSED_LOOP_REUSE_FACTOR`).
 
 // A timing tool: its output is the report, printed to stderr.
 #![allow(clippy::print_stderr)]
@@ -91,8 +95,9 @@ fn main() {
             })
             .collect();
         eprintln!("        relres after 0..=3 Newton steps: {}", relres.join(", "));
+        let t_refine = t_care - t_care0;
         eprintln!(
-            "n={n:4}  care {t_care:8.2} ms (no Newton {t_care0:8.2}; Newton steps {}, relres {:.1e})\n        form H {t_form:6.2}  schur(2n) {t_schur:8.2}  reorder {t_reorder:7.2}  solve X {t_solve:6.2}  residual {t_resid:6.2}  lyap(n) {t_newton:7.2} (its Schur(n) {t_schur_n:7.2})  poles(n) {t_poles:6.2}",
+            "n={n:4}  care {t_care:8.2} ms (no Newton {t_care0:8.2}, refinement {t_refine:7.2}; Newton steps {}, relres {:.1e})\n        form H {t_form:6.2}  schur(2n) {t_schur:8.2}  reorder {t_reorder:7.2}  solve X {t_solve:6.2}  residual {t_resid:6.2}  | not in care: lyap(n) {t_newton:7.2} (its Schur(n) {t_schur_n:7.2})  poles(n) {t_poles:6.2}",
             sol.refinement_steps, sol.residual
         );
     }

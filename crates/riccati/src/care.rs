@@ -12,12 +12,13 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, c64};
 
 use crate::care_qz::Time;
+use crate::care_schur::SchurCare;
 use crate::check;
 use crate::error::RiccatiError;
-use crate::newton::{Linearization, Refined, refine};
+use crate::newton::{Direction, Linearization, Refined, refine};
 use crate::tol::{
-    EPS, G_RANK_FACTOR, NEAR_SINGULAR_RESIDUAL, NEWTON_MAX_ITER, SINGULAR_R_FACTOR,
-    SINGULAR_U11_FACTOR,
+    CLOSED_LOOP_REUSE_FACTOR, EPS, G_RANK_FACTOR, NEAR_SINGULAR_RESIDUAL, NEWTON_MAX_ITER,
+    NEWTON_T11_RCOND, SINGULAR_R_FACTOR, SINGULAR_U11_FACTOR,
 };
 
 /// Data of a continuous algebraic Riccati equation
@@ -78,7 +79,14 @@ pub struct CareSolution {
     pub x: Mat<f64>,
     /// The optimal gain `K = R⁻¹(BᵀX + Sᵀ)` (`m×n`); `u = −Kx`.
     pub k: Mat<f64>,
-    /// Eigenvalues of the closed loop `A − BK` (all with `Re λ < 0`).
+    /// Eigenvalues of the closed loop `A − BK` (all with `Re λ < 0`). For
+    /// [`CareMethod::Schur`] these are the stable eigenvalues of the Hamiltonian (its ordered
+    /// Schur form's `T₁₁`, SLICOT `SB02MD`'s `WR`/`WI`), exactly the closed-loop eigenvalues
+    /// of the Schur solution and equal to those of the refined `A − BK` to first order in the
+    /// refinement's change; when refinement moved the closed loop by more than
+    /// [`crate::tol::CLOSED_LOOP_REUSE_FACTOR`] times their distance to the imaginary axis
+    /// they are recomputed from the refined `A − BK` (always for
+    /// [`CareMethod::ExtendedPencil`]).
     pub closed_loop_poles: Vec<c64>,
     /// Relative residual
     /// `‖AᵀX + XA − (XB+S)K + Q‖_F / (2‖AᵀX‖_F + ‖(XB+S)K‖_F + ‖Q‖_F)`
@@ -161,7 +169,7 @@ pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, Ric
         return Err(RiccatiError::SingularR { m, rcond: rcond_r });
     }
     let lu = p.r.partial_piv_lu();
-    let (x, rcond) = match opts.method {
+    let (x, rcond, schur) = match opts.method {
         CareMethod::Schur => {
             // Ã = A − B R⁻¹ Sᵀ, G = B R⁻¹ Bᵀ, Q̃ = Q − S R⁻¹ Sᵀ.
             let rinv_bt = lu.solve(p.b.transpose());
@@ -171,17 +179,22 @@ pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, Ric
             check::symmetrize(&mut g);
             let mut qt = p.q - &s * &rinv_st;
             check::symmetrize(&mut qt);
-            crate::care_schur::solve(at.as_ref(), g.as_ref(), qt.as_ref(), opts.imag_axis_tol)?
+            let sc =
+                crate::care_schur::solve(at.as_ref(), g.as_ref(), qt.as_ref(), opts.imag_axis_tol)?;
+            (sc.x.clone(), sc.rcond, Some(sc))
         }
-        CareMethod::ExtendedPencil => crate::care_qz::solve(
-            Time::Continuous,
-            p.a,
-            p.b,
-            p.q,
-            p.r,
-            s.as_ref(),
-            opts.imag_axis_tol,
-        )?,
+        CareMethod::ExtendedPencil => {
+            let (x, rcond) = crate::care_qz::solve(
+                Time::Continuous,
+                p.a,
+                p.b,
+                p.q,
+                p.r,
+                s.as_ref(),
+                opts.imag_axis_tol,
+            )?;
+            (x, rcond, None)
+        }
     };
     let eval = |x: &Mat<f64>| -> Result<Linearization, RiccatiError> {
         let xbs = x * p.b + &s;
@@ -200,10 +213,24 @@ pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, Ric
         check::symmetrize(&mut v);
         v
     };
+    // The first Newton step on the Hamiltonian's T₁₁ (Schur method, see NEWTON_T11_RCOND).
+    let t11_step;
+    let first: Option<Direction<'_>> = match schur.as_ref() {
+        Some(sc) if sc.rcond > NEWTON_T11_RCOND => {
+            t11_step = |r: MatRef<'_, f64>| sc.closed_loop.newton_direction(r);
+            Some(&t11_step)
+        }
+        _ => None,
+    };
     let Refined { x, lin, steps: refinement_steps } =
-        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps)?;
+        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps, first)?;
     let k = lu.solve((&x * p.b + &s).transpose());
-    let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+    // The refinement moved the closed loop A − BK by −B R⁻¹Bᵀ(X − X₀).
+    let moved = |x0: &Mat<f64>| {
+        let dk = lu.solve((p.b.transpose() * (&x - x0)).as_ref());
+        check::frob((p.b * dk).as_ref())
+    };
+    let closed_loop_poles = refined_poles(schur.as_ref(), moved, lin.closed_loop.as_ref())?;
     check_stabilizing(&closed_loop_poles, lin.relres, rcond)?;
     Ok(CareSolution {
         x,
@@ -221,7 +248,10 @@ pub fn care(p: &CareProblem<'_>, opts: &CareOptions) -> Result<CareSolution, Ric
 pub struct HamiltonianSolution {
     /// The stabilizing solution `X` (`n×n`, symmetric).
     pub x: Mat<f64>,
-    /// Eigenvalues of the closed loop `A + GX` (all with `Re λ < 0`).
+    /// Eigenvalues of the closed loop `A + GX` (all with `Re λ < 0`): the Hamiltonian's
+    /// stable eigenvalues, or those of the refined closed loop when refinement moved it by
+    /// more than [`crate::tol::CLOSED_LOOP_REUSE_FACTOR`] times their distance to the
+    /// imaginary axis (see [`CareSolution::closed_loop_poles`]).
     pub closed_loop_poles: Vec<c64>,
     /// Relative residual `‖AᵀX + XA + XGX + Q‖_F / (2‖AᵀX‖_F + ‖XGX‖_F + ‖Q‖_F)`.
     pub residual: f64,
@@ -310,7 +340,9 @@ pub fn care_hamiltonian(
         });
     }
     let neg_g = Mat::from_fn(n, n, |i, j| -0.5 * (g[(i, j)] + g[(j, i)]));
-    let (x, rcond) = crate::care_schur::solve(a, neg_g.as_ref(), q, opts.imag_axis_tol)?;
+    let sc = crate::care_schur::solve(a, neg_g.as_ref(), q, opts.imag_axis_tol)?;
+    let (x, rcond) = (sc.x.clone(), sc.rcond);
+    let schur = sc;
     // The quadratic term is evaluated in the factored form XGX = (XW)S(XW)ᵀ, G = WSWᵀ: for a
     // large X whose dominant directions are nearly orthogonal to the range of G (typical of
     // H∞ problems near their limits) the unfactored (XG)X has a rounding error of
@@ -335,9 +367,14 @@ pub fn care_hamiltonian(
         check::symmetrize(&mut v);
         v
     };
+    let t11_step = |r: MatRef<'_, f64>| schur.closed_loop.newton_direction(r);
+    let first: Option<Direction<'_>> =
+        if rcond > NEWTON_T11_RCOND { Some(&t11_step) } else { None };
     let Refined { x, lin, steps: refinement_steps } =
-        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps)?;
-    let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
+        refine(Time::Continuous, x, eval, Some(&curvature), opts.refine_steps, first)?;
+    // The refinement moved the closed loop A + GX by G(X − X₀).
+    let moved = |x0: &Mat<f64>| check::frob((g * (&x - x0)).as_ref());
+    let closed_loop_poles = refined_poles(Some(&schur), moved, lin.closed_loop.as_ref())?;
     check_stabilizing(&closed_loop_poles, lin.relres, rcond)?;
     Ok(HamiltonianSolution { x, closed_loop_poles, residual: lin.relres, rcond, refinement_steps })
 }
@@ -407,6 +444,27 @@ pub(crate) fn check_stabilizing(
         }
         _ => Ok(()),
     }
+}
+
+/// The closed-loop poles of the refined solution. For the Schur method (`schur` holds its
+/// result, `moved(X₀)` is `‖G(X − X₀)‖_F`, the change of the closed loop by refinement)
+/// these are the Hamiltonian's stable eigenvalues when
+/// `‖G(X − X₀)‖_F ≤ CLOSED_LOOP_REUSE_FACTOR · min|Re λ|` (see
+/// [`CLOSED_LOOP_REUSE_FACTOR`]); otherwise, and for the extended pencil, the eigenvalues of
+/// `closed_loop` are computed.
+fn refined_poles(
+    schur: Option<&SchurCare>,
+    moved: impl FnOnce(&Mat<f64>) -> f64,
+    closed_loop: MatRef<'_, f64>,
+) -> Result<Vec<c64>, RiccatiError> {
+    if let Some(sc) = schur {
+        let margin = sc.stable_eigenvalues.iter().fold(f64::INFINITY, |m, l| m.min(l.re.abs()));
+        let moved = moved(&sc.x);
+        if moved <= CLOSED_LOOP_REUSE_FACTOR * margin {
+            return Ok(sc.stable_eigenvalues.clone());
+        }
+    }
+    poles(closed_loop)
 }
 
 /// Eigenvalues of a (closed-loop) matrix.

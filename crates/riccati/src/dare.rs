@@ -143,7 +143,7 @@ pub fn dare(p: &DareProblem<'_>, opts: &DareOptions) -> Result<DareSolution, Ric
         Ok(Linearization { residual: res, relres, closed_loop: p.a - p.b * &k })
     };
     let Refined { x, lin, steps: refinement_steps } =
-        refine(Time::Discrete, x, eval, None, opts.refine_steps)?;
+        refine(Time::Discrete, x, eval, None, opts.refine_steps, None)?;
     let (k, _) = gain(&x)?;
     let closed_loop_poles = poles(lin.closed_loop.as_ref())?;
     Ok(DareSolution { x, k, closed_loop_poles, residual: lin.relres, rcond, refinement_steps })

@@ -36,6 +36,7 @@ mod newton;
 mod small;
 mod stein;
 mod sylvester_bartels_stewart;
+mod sylvester_recursive;
 pub mod tol;
 
 pub use care::{

@@ -5,8 +5,10 @@
 //! With the real Schur form `A = U T Uᵀ` the equation becomes `T Y + Y Tᵀ = −Uᵀ Q U`,
 //! `X = U Y Uᵀ`. Writing `Y = W J` with the reversal permutation `J`, `Tᵀ` turns into the
 //! upper quasi-triangular `R = J Tᵀ J` and the equation into the quasi-triangular Sylvester
-//! equation `T W + W R = −Uᵀ Q U J`, solved by the block recurrence of
-//! [`crate::sylvester_bartels_stewart`].
+//! equation `T W + W R = −Uᵀ Q U J` (the form in which the `sep` estimate is computed). The
+//! solution itself is computed by the recursive blocked kernels of
+//! [`crate::sylvester_recursive`] directly on `T Y + Y Tᵀ = −Uᵀ Q U`, the symmetric one
+//! (one off-diagonal block per split, half the flops) when `Q` is symmetric.
 //!
 //! # References
 //!
@@ -18,7 +20,8 @@ use faer::{Mat, MatRef};
 
 use crate::check;
 use crate::error::RiccatiError;
-use crate::sylvester_bartels_stewart::{sep_estimate, solve_quasi_sylvester};
+use crate::sylvester_bartels_stewart::sep_estimate;
+use crate::sylvester_recursive::{solve_lyapunov, solve_sylvester};
 use crate::tol::EPS;
 
 /// Solution of a Lyapunov (or Stein) equation with its diagnostics.
@@ -122,13 +125,19 @@ pub(crate) fn solve_schur_form(
     q: MatRef<'_, f64>,
     symmetric_q: bool,
 ) -> (Mat<f64>, bool) {
-    let n = t.nrows();
-    let r = check::flip_transpose(t);
-    let qt = z.transpose() * q * z;
-    // W = Y J, right-hand side −Uᵀ Q U J.
-    let mut w = Mat::from_fn(n, n, |i, j| -qt[(i, n - 1 - j)]);
-    let near_singular = solve_quasi_sylvester(t, r.as_ref(), &mut w);
-    let y = Mat::from_fn(n, n, |i, j| w[(i, n - 1 - j)]);
+    // T Y + Y Tᵀ = −Zᵀ Q Z: the symmetric recursive kernel when Q is symmetric (half the
+    // flops), the Sylvester kernel with a transposed right coefficient otherwise.
+    let mut y = z.transpose() * q * z;
+    for j in 0..y.ncols() {
+        for i in 0..y.nrows() {
+            y[(i, j)] = -y[(i, j)];
+        }
+    }
+    let near_singular = if symmetric_q {
+        solve_lyapunov(t, y.as_mut())
+    } else {
+        solve_sylvester(t, t, true, y.as_mut())
+    };
     let mut x = z * &y * z.transpose();
     if symmetric_q {
         check::symmetrize(&mut x);

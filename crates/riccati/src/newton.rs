@@ -21,6 +21,12 @@
 //! ill-conditioned Schur solution, whose full Newton step may overshoot), and is `t = 1`
 //! near the solution, where it changes nothing. The discrete iteration takes full steps.
 //!
+//! After the Schur method the first step can be an inexact one that needs no Schur form of
+//! the closed loop: `A − GX₀ = W T₁₁ W⁻¹` with the Hamiltonian's ordered Schur form, so the
+//! Lyapunov equation is solved on `T₁₁` ([`crate::care_schur::ClosedLoopSchur`]). It is kept
+//! only if it reduces the residual as a Newton step does (by the factor
+//! `1/`[`NEWTON_STALL_RATIO`] or to the target); otherwise the exact step is taken.
+//!
 //! A step is accepted only if it reduces the relative residual. The iteration stops when the
 //! relative residual is at most `max(`[`NEWTON_TARGET_FACTOR`]`·n, `[`NEWTON_TARGET_FACTOR_N15`]`·n^{3/2})·ε`
 //! (the rounding level at which the residual itself is computed), when a full step gains less than a factor
@@ -65,6 +71,11 @@ pub(crate) struct Linearization {
 /// `𝓡(X + tΔ) = (1 − t)𝓡(X) + t²V(Δ)`.
 pub(crate) type Curvature<'a> = &'a dyn Fn(&Mat<f64>) -> Mat<f64>;
 
+/// A cheaper, inexact solver of the first Newton equation `A₀ᵀΔ + ΔA₀ + R = 0` (the residual
+/// `R` given): for the Schur method, the Lyapunov solve on the Hamiltonian's `T₁₁`
+/// ([`crate::care_schur::ClosedLoopSchur::newton_direction`]).
+pub(crate) type Direction<'a> = &'a dyn Fn(MatRef<'_, f64>) -> Mat<f64>;
+
 /// The result of [`refine`].
 pub(crate) struct Refined {
     /// The final iterate.
@@ -77,22 +88,32 @@ pub(crate) struct Refined {
 
 /// Refines `x` by at most `max_steps` Newton steps (with the exact line search when
 /// `curvature` is given, continuous time only).
+///
+/// When `first_direction` is given, the first step tries that inexact direction instead of a
+/// Lyapunov solve on a new Schur form of the closed loop. The inexact step is kept only if it
+/// does what an exact step from a good starting point does: reach the target or reduce the
+/// relative residual by at least the factor `1/`[`NEWTON_STALL_RATIO`]; otherwise it is
+/// discarded and the step is taken again with the exact direction.
 pub(crate) fn refine(
     time: Time,
     mut x: Mat<f64>,
     eval: impl Fn(&Mat<f64>) -> Result<Linearization, RiccatiError>,
     curvature: Option<Curvature<'_>>,
     max_steps: usize,
+    first_direction: Option<Direction<'_>>,
 ) -> Result<Refined, RiccatiError> {
     let n = x.nrows();
     let nf = n as f64;
     let target = (NEWTON_TARGET_FACTOR * nf).max(NEWTON_TARGET_FACTOR_N15 * nf * nf.sqrt()) * EPS;
     let mut lin = eval(&x)?;
     let mut steps = 0;
+    let mut inexact = first_direction;
     while steps < max_steps && lin.relres > target {
         let act = lin.closed_loop.transpose();
-        let delta = match time {
-            Time::Continuous => {
+        let trial = inexact.take();
+        let delta = match (time, trial) {
+            (_, Some(direction)) => direction(lin.residual.as_ref()),
+            (Time::Continuous, None) => {
                 let schur = linalg::schur::real_schur(act)?;
                 crate::lyap_bartels_stewart::solve_schur_form(
                     schur.t.as_ref(),
@@ -102,7 +123,7 @@ pub(crate) fn refine(
                 )
                 .0
             }
-            Time::Discrete => crate::dlyap(act, lin.residual.as_ref())?.x,
+            (Time::Discrete, None) => crate::dlyap(act, lin.residual.as_ref())?.x,
         };
         let t = match (time, curvature) {
             (Time::Continuous, Some(v)) => {
@@ -113,6 +134,11 @@ pub(crate) fn refine(
         let mut xn = &x + &delta * t;
         check::symmetrize(&mut xn);
         let ln = eval(&xn)?;
+        if trial.is_some() && !(ln.relres <= target || ln.relres <= NEWTON_STALL_RATIO * lin.relres)
+        {
+            // The inexact step fell short of a Newton step: take the exact one instead.
+            continue;
+        }
         if ln.relres >= lin.relres || !ln.relres.is_finite() {
             break;
         }

@@ -73,6 +73,73 @@ pub(crate) fn solve(n: usize, k: &mut [f64; MAX * MAX], b: &mut [f64; MAX]) -> b
     perturbed
 }
 
+/// [`solve`] for a system of compile-time order `N ≤ MAX` stored as an array of rows: the same
+/// complete-pivoting elimination (same pivots, same operations, hence bitwise the same
+/// result), unrolled by the compiler. The Bartels–Stewart kernels call it once per pair of
+/// diagonal blocks, where the generic loop bounds of [`solve`] dominated the solve time.
+pub(crate) fn solve_fixed<const N: usize>(k: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
+    let mut kmax: f64 = 0.0;
+    for row in k.iter() {
+        for v in row {
+            kmax = kmax.max(v.abs());
+        }
+    }
+    let smin = (PIVOT_FACTOR * EPS * kmax).max(SAFE_MIN);
+    let mut perturbed = false;
+    let mut colperm = [0usize; N];
+    for (p, c) in colperm.iter_mut().enumerate() {
+        *c = p;
+    }
+    for p in 0..N {
+        // The same pivot as `solve` (first largest entry in row-major order), searched and
+        // swapped without data-dependent branches: the pivot position is unpredictable, and
+        // mispredicted branches were most of the time of a 4×4 solve.
+        let (mut pi, mut pj, mut pv) = (p, p, -1.0);
+        for i in p..N {
+            for j in p..N {
+                let v = k[i][j].abs();
+                let better = v > pv;
+                pv = if better { v } else { pv };
+                pi = if better { i } else { pi };
+                pj = if better { j } else { pj };
+            }
+        }
+        k.swap(p, pi);
+        b.swap(p, pi);
+        for row in k.iter_mut() {
+            row.swap(p, pj);
+        }
+        colperm.swap(p, pj);
+        if k[p][p].abs() < smin {
+            k[p][p] = if k[p][p] < 0.0 { -smin } else { smin };
+            perturbed = true;
+        }
+        let piv = k[p][p];
+        for i in p + 1..N {
+            let l = k[i][p] / piv;
+            if l != 0.0 {
+                for j in p + 1..N {
+                    k[i][j] -= l * k[p][j];
+                }
+                b[i] -= l * b[p];
+            }
+        }
+    }
+    for p in (0..N).rev() {
+        let mut s = b[p];
+        for j in p + 1..N {
+            s -= k[p][j] * b[j];
+        }
+        b[p] = s / k[p][p];
+    }
+    let mut x = [0.0; N];
+    for p in 0..N {
+        x[colperm[p]] = b[p];
+    }
+    *b = x;
+    perturbed
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,6 +164,45 @@ mod tests {
         assert!(!solve(4, &mut k, &mut b));
         for i in 0..4 {
             assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn fixed_order_solve_is_bitwise_the_generic_one() {
+        let mut g = testkit::strategies::rng(11);
+        for trial in 0..200 {
+            let a = testkit::strategies::random_mat(&mut g, 4, 5);
+            // Some trials singular (two equal rows) to exercise the pivot floor.
+            let sing = trial % 7 == 0;
+            let mut kf = [[0.0; 4]; 4];
+            let mut bf = [0.0; 4];
+            let mut k = [0.0; 16];
+            let mut b = [0.0; 4];
+            for i in 0..4 {
+                let src = if sing && i == 3 { 0 } else { i };
+                for j in 0..4 {
+                    kf[i][j] = a[(src, j)];
+                    k[i * MAX + j] = a[(src, j)];
+                }
+                bf[i] = a[(i, 4)];
+                b[i] = a[(i, 4)];
+            }
+            let p = solve(4, &mut k, &mut b);
+            let pf = solve_fixed(&mut kf, &mut bf);
+            assert_eq!(p, pf);
+            assert_eq!(p, sing);
+            assert_eq!(b, bf);
+            let mut k2 = [0.0; 16];
+            let mut b2 = [a[(0, 4)], a[(1, 4)], 0.0, 0.0];
+            let mut kf2 = [[a[(0, 0)], a[(0, 1)]], [a[(1, 0)], a[(1, 1)]]];
+            let mut bf2 = [a[(0, 4)], a[(1, 4)]];
+            for i in 0..2 {
+                for j in 0..2 {
+                    k2[i * MAX + j] = kf2[i][j];
+                }
+            }
+            assert_eq!(solve(2, &mut k2, &mut b2), solve_fixed(&mut kf2, &mut bf2));
+            assert_eq!(b2[..2], bf2[..]);
         }
     }
 

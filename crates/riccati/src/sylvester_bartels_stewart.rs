@@ -15,12 +15,10 @@
 //! * LAPACK `dtrsyl` / SLICOT `SB04MD` (the same recurrence; the pivot floor of the small
 //!   systems follows `dlasy2`).
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Mat, MatRef};
 
 use crate::check;
 use crate::error::RiccatiError;
-use crate::small;
 use crate::tol::EPS;
 
 /// The 1×1 and 2×2 diagonal blocks `(start, size)` of an upper quasi-triangular matrix,
@@ -44,15 +42,35 @@ pub(crate) fn quasi_blocks(t: MatRef<'_, f64>) -> Vec<(usize, usize)> {
 /// Solves `S X + X R = C` in place (`c` is overwritten by `X`), with `S` (`m×m`) and `R`
 /// (`n×n`) upper quasi-triangular (2×2 blocks need not be in standard form).
 ///
-/// Column blocks of `X` are computed left to right, and inside each the row blocks bottom to
-/// top: block `(I, J)` solves the ≤ 4×4 system `S_II X_IJ + X_IJ R_JJ = C_IJ − Σ_{K>I}
-/// S_IK X_KJ − Σ_{L<J} X_IL R_LJ`. Returns `true` if a small system was near-singular and its
-/// pivot perturbed (`S` and `−R` share an eigenvalue to working precision).
+/// Uses the recursive blocked kernel of [`crate::sylvester_recursive`] (Jonsson & Kågström
+/// 2002), whose base case is the block recurrence of Bartels–Stewart.
+/// Returns `true` if a small system was near-singular and its pivot perturbed (`S` and `−R`
+/// share an eigenvalue to working precision).
 pub(crate) fn solve_quasi_sylvester(
     s: MatRef<'_, f64>,
     r: MatRef<'_, f64>,
     c: &mut Mat<f64>,
 ) -> bool {
+    crate::sylvester_recursive::solve_sylvester(s, r, false, c.as_mut())
+}
+
+/// The unblocked reference recurrence (the implementation before the recursive kernel, kept
+/// to test it): solves `S X + X R = C` in place (`c` is overwritten by `X`), with `S` (`m×m`) and `R`
+/// (`n×n`) upper quasi-triangular (2×2 blocks need not be in standard form).
+///
+/// Column blocks of `X` are computed left to right, and inside each the row blocks bottom to
+/// top: block `(I, J)` solves the ≤ 4×4 system `S_II X_IJ + X_IJ R_JJ = C_IJ − Σ_{K>I}
+/// S_IK X_KJ − Σ_{L<J} X_IL R_LJ`. Returns `true` if a small system was near-singular and its
+/// pivot perturbed (`S` and `−R` share an eigenvalue to working precision).
+#[cfg(test)]
+pub(crate) fn solve_quasi_sylvester_reference(
+    s: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    c: &mut Mat<f64>,
+) -> bool {
+    use crate::small;
+    use faer::linalg::matmul::matmul;
+    use faer::{Accum, Par};
     let m = s.nrows();
     let sb = quasi_blocks(s);
     let rb = quasi_blocks(r);

@@ -146,3 +146,33 @@ pub const BALANCE_MAX_SWEEPS: usize = 100;
 /// dropped. They are at the rounding level of the eigendecomposition itself (whose backward
 /// error is `O(n·ε·‖G‖)`), so dropping them perturbs `G` by no more than computing it did.
 pub const G_RANK_FACTOR: f64 = 1.0;
+
+/// The first Newton step after the Schur method is computed on the Hamiltonian's `T₁₁`
+/// (closed loop `A − GX₀ = W T₁₁ W⁻¹`, `W = D U₁₁`, no new Schur form) only when
+/// `rcond₁(U₁₁) > NEWTON_T11_RCOND`. The similarity `W` is not orthogonal, so that step
+/// solves the Newton equation with a relative error of about `η = ε/rcond(U₁₁)`, and an
+/// inexact Newton step from a relative residual `r` reaches about `r² + η·r`: for
+/// `rcond > 10⁻¹²` (`η < 2·10⁻⁴`) that gains far more than the factor
+/// `1/`[`NEWTON_STALL_RATIO`] the refinement asks of the step (and the step is discarded
+/// for the exact one if it does not). Below it the exact step is taken directly instead of
+/// trying and discarding the inexact one. Measured on `bench/peers.py`'s shapes
+/// (2026-12-12, `rcond(U₁₁) = 3·10⁻⁷ … 7·10⁻⁹` at n = 50…400): the inexact step is always
+/// kept, with final residuals equal to those of the exact step (7.2e-14, 3.6e-13, 8.9e-13
+/// and 2.3e-12 against 7.2e-14, 3.6e-13, 9.1e-13, 2.4e-12) and `‖ΔX‖/‖X‖ ≤ 10⁻¹⁴` between
+/// the two.
+pub const NEWTON_T11_RCOND: f64 = 1e-12;
+
+/// The closed-loop poles reported for the Schur method are the Hamiltonian's stable
+/// eigenvalues (the diagonal blocks of `T₁₁`, as SLICOT `SB02MD` returns them) — the
+/// eigenvalues of `A − GX₀` for the Schur solution `X₀` — as long as refinement moved the
+/// closed loop by little: `‖G(X − X₀)‖_F ≤ CLOSED_LOOP_REUSE_FACTOR · min |Re λᵢ|`.
+/// The refined closed loop is `A − GX₀ − G(X − X₀)`, so each eigenvalue moves by at most
+/// `κᵢ·‖G(X − X₀)‖` to first order (`κᵢ` its condition number): none can cross the
+/// imaginary axis unless `κᵢ ≥ 1/CLOSED_LOOP_REUSE_FACTOR = 20`, and the reported poles
+/// agree with those of the refined closed loop to first order in the refinement's change.
+/// Otherwise (large corrections, e.g. from an ill-conditioned `U₁₁`, or eigenvalues close to
+/// the axis) the eigenvalues of the refined closed loop are computed and checked instead.
+/// Measured on `bench/peers.py`'s shapes (2026-12-12): the ratio
+/// `‖G(X − X₀)‖_F / min|Re λᵢ|` is 1·10⁻⁴, 1·10⁻³, 0.016 and 0.33 at n = 50, 100, 200, 400,
+/// so the eigenvalue computation is saved up to n = 200.
+pub const CLOSED_LOOP_REUSE_FACTOR: f64 = 0.05;
