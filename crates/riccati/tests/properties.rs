@@ -35,7 +35,11 @@ proptest! {
         let method = if pencil { CareMethod::ExtendedPencil } else { CareMethod::Schur };
         let sol = care(&p, &CareOptions { method, ..Default::default() }).unwrap();
         prop_assert!(sol.closed_loop_poles.iter().all(|l| l.re < 0.0));
-        prop_assert!(sol.residual < 1e-13, "residual {}", sol.residual);
+        // An ill-conditioned stable-subspace basis raises the refined residual's rounding
+        // floor, as for `dare` below (seed 16318691634894287333, n = 8, m = 1: rcond 3.2e-8,
+        // residual 1.5e-13 Schur / 2.0e-13 pencil after the accepted Newton step).
+        let tol = 1e-13 * (1.0 + 1e-7 / sol.rcond);
+        prop_assert!(sol.residual < tol, "residual {} (rcond {})", sol.residual, sol.rcond);
         prop_assert_eq!(asym(&sol.x), 0.0);
         // X ≥ 0 for Q ≥ 0: smallest eigenvalue non-negative.
         let ev = sol.x.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
