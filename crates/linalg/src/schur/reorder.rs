@@ -17,11 +17,24 @@
 //! LAPACK `dtrexc`/`dtrsen` (Bai & Demmel 1993, §5); for large forms the swaps are grouped
 //! in diagonal windows with matrix–matrix updates of the rest (Kressner 2006, see
 //! [`reorder_real_schur`]).
+//!
+//! Implementation notes (dkit issue #3): the small-block kernels (Sylvester solve, QR of
+//! `[−X; I]`, stability tests) are monomorphised on the block sizes `(n₁, n₂)` so that their
+//! loops unroll; the `m×m` transformations (`m = n₁ + n₂ ≤ 4`) are applied to the columns of
+//! the column-major `T` and `Z` as zipped contiguous slices (vectorised, no bounds checks)
+//! and to the rows as short contiguous column pieces. Inside a window of the blocked
+//! reordering the accumulated transformation starts as the identity, and only the rows of
+//! its columns that can be nonzero are updated (a per-column row extent is tracked). The
+//! floating-point operations on every nonzero entry are those of the plain kernels, in the
+//! same order (only the sign of some exact zeros may differ), so the results and the swap
+//! acceptance decisions are unchanged.
 
-use super::francis::{householder, rotate_cols, standardize_block};
+use super::francis::householder;
+use super::standardize::standardize_2x2;
 use super::{RealSchur, block_size_at, blocks_of};
 use crate::LinalgError;
 use crate::tol;
+use faer::traits::pulp::Arch;
 use faer::{Mat, c64};
 
 /// Swaps the diagonal block of the real Schur form `t` starting at row `j` with the block
@@ -55,6 +68,50 @@ pub fn swap_adjacent_blocks(
     z: &mut Mat<f64>,
     j: usize,
 ) -> Result<(), LinalgError> {
+    swap_blocks_tracked(t, z, j, None)
+}
+
+/// Row extents of the columns of a transformation accumulated from the identity: column `c`
+/// can be nonzero only in rows `lo[c]..hi[c]` (exactly zero elsewhere), so a transformation
+/// of columns `j..j+m` need only touch the union of their extents.
+struct ZExtent {
+    lo: Vec<usize>,
+    hi: Vec<usize>,
+}
+
+impl ZExtent {
+    /// The extents of the `n×n` identity.
+    fn identity(n: usize) -> Self {
+        Self { lo: (0..n).collect(), hi: (1..=n).collect() }
+    }
+
+    /// Merges the extents of columns `j..j+m` (which are about to be combined) and returns
+    /// the merged row range.
+    fn merge(&mut self, j: usize, m: usize) -> (usize, usize) {
+        let lo = self.lo[j..j + m].iter().copied().min().unwrap_or(0);
+        let hi = self.hi[j..j + m].iter().copied().max().unwrap_or(0);
+        self.lo[j..j + m].fill(lo);
+        self.hi[j..j + m].fill(hi);
+        (lo, hi)
+    }
+}
+
+/// The rows of `z` that a transformation of its columns `j..j+m` must update: all of them,
+/// or the merged extent when `z` is tracked.
+fn z_rows(z: &Mat<f64>, ext: &mut Option<&mut ZExtent>, j: usize, m: usize) -> (usize, usize) {
+    match ext {
+        Some(e) if e.lo.len() == z.ncols() && z.nrows() == z.ncols() => e.merge(j, m),
+        _ => (0, z.nrows()),
+    }
+}
+
+/// [`swap_adjacent_blocks`], with the rows of `z` restricted by `ext` (see [`ZExtent`]).
+fn swap_blocks_tracked(
+    t: &mut Mat<f64>,
+    z: &mut Mat<f64>,
+    j: usize,
+    mut ext: Option<&mut ZExtent>,
+) -> Result<(), LinalgError> {
     let n = t.nrows();
     if t.ncols() != n {
         return Err(LinalgError::NotSquare { what: "T", rows: n, cols: t.ncols() });
@@ -79,34 +136,44 @@ pub fn swap_adjacent_blocks(
         });
     }
     let n2 = block_size_at(t, j + n1);
-    if n1 == 1 && n2 == 1 {
-        swap_1x1(t, z, j);
+    let m = n1 + n2;
+    if m == 2 {
+        let rows = z_rows(z, &mut ext, j, 2);
+        swap_1x1(t, z, j, rows);
         return Ok(());
     }
-    let q = swap_transform(t, j, n1, n2)?;
-    let m = n1 + n2;
-    apply_left_t(t, &q, j, m);
-    apply_right(t, &q, j, m, j + m);
-    let zr = z.nrows();
-    apply_right(z, &q, j, m, zr);
+    let q = match (n1, n2) {
+        (1, _) => swap_transform::<1, 2>(t, j)?,
+        (_, 1) => swap_transform::<2, 1>(t, j)?,
+        _ => swap_transform::<2, 2>(t, j)?,
+    };
+    let zrows = z_rows(z, &mut ext, j, m);
+    if m == 3 {
+        apply_left_t::<3>(t, &q, j);
+        apply_right3(t, &q, j, (0, j + 3));
+        apply_right3(z, &q, j, zrows);
+    } else {
+        apply_left_t::<4>(t, &q, j);
+        apply_right4(t, &q, j, (0, j + 4));
+        apply_right4(z, &q, j, zrows);
+    }
     for r in j + n2..j + m {
         for c in j..j + n2 {
             t[(r, c)] = 0.0;
         }
     }
     if n2 == 2 {
-        standardize_block(t, z, j);
+        standardize_block(t, z, j, zrows);
     }
     if n1 == 2 {
-        standardize_block(t, z, j + n2);
+        standardize_block(t, z, j + n2, zrows);
     }
     Ok(())
 }
 
 /// Swaps two 1×1 blocks `t(j,j)`, `t(j+1,j+1)` with the rotation that maps the eigenvector
-/// `(t₁₂, t₂₂ − t₁₁)` of `t₂₂` onto `e₁`.
-fn swap_1x1(t: &mut Mat<f64>, z: &mut Mat<f64>, j: usize) {
-    let n = t.nrows();
+/// `(t₁₂, t₂₂ − t₁₁)` of `t₂₂` onto `e₁`; `zrows` are the rows of `z` to update.
+fn swap_1x1(t: &mut Mat<f64>, z: &mut Mat<f64>, j: usize, zrows: (usize, usize)) {
     let (t11, t12, t22) = (t[(j, j)], t[(j, j + 1)], t[(j + 1, j + 1)]);
     let (f, g) = (t12, t22 - t11);
     let r = f.hypot(g);
@@ -114,26 +181,115 @@ fn swap_1x1(t: &mut Mat<f64>, z: &mut Mat<f64>, j: usize) {
         return;
     }
     let (cs, sn) = (f / r, g / r);
-    for c in j..n {
-        let (x, y) = (t[(j, c)], t[(j + 1, c)]);
-        t[(j, c)] = cs * x + sn * y;
-        t[(j + 1, c)] = cs * y - sn * x;
-    }
-    rotate_cols(t, j + 2, j, cs, sn);
-    let zr = z.nrows();
-    rotate_cols(z, zr, j, cs, sn);
+    rotate_rows(t, j, j, cs, sn);
+    rotate_cols(t, (0, j + 2), j, cs, sn);
+    rotate_cols(z, zrows, j, cs, sn);
     t[(j, j)] = t22;
     t[(j + 1, j + 1)] = t11;
     t[(j + 1, j)] = 0.0;
 }
 
+/// Puts the 2×2 diagonal block at `l` of the quasi-triangular `t` into standard form and
+/// applies the rotation to the rest of `t` and to the rows `zrows` of `z` (the operations of
+/// `francis::standardize_block`, on slices).
+fn standardize_block(t: &mut Mat<f64>, z: &mut Mat<f64>, l: usize, zrows: (usize, usize)) {
+    let s = standardize_2x2(t[(l, l)], t[(l, l + 1)], t[(l + 1, l)], t[(l + 1, l + 1)]);
+    t[(l, l)] = s.block[0][0];
+    t[(l, l + 1)] = s.block[0][1];
+    t[(l + 1, l)] = s.block[1][0];
+    t[(l + 1, l + 1)] = s.block[1][1];
+    let (cs, sn) = (s.cs, s.sn);
+    if sn == 0.0 && cs == 1.0 {
+        return;
+    }
+    rotate_rows(t, l, l + 2, cs, sn);
+    rotate_cols(t, (0, l), l, cs, sn);
+    rotate_cols(z, zrows, l, cs, sn);
+}
+
+/// `x[(k, k+1), c0..n] ← [[cs, sn], [−sn, cs]]·x[(k, k+1), c0..n]`, column piece by column
+/// piece.
+fn rotate_rows(x: &mut Mat<f64>, k: usize, c0: usize, cs: f64, sn: f64) {
+    let (nr, nc) = (x.nrows(), x.ncols());
+    if k + 2 > nr || c0 >= nc {
+        return;
+    }
+    for mut col in x.as_mut().submatrix_mut(k, c0, 2, nc - c0).col_iter_mut() {
+        if let Some(c) = col.as_mut().try_as_col_major_mut()
+            && let [a, b] = c.as_slice_mut()
+        {
+            let (u, v) = (*a, *b);
+            *a = cs * u + sn * v;
+            *b = cs * v - sn * u;
+        } else {
+            let (u, v) = (col[0], col[1]);
+            col[0] = cs * u + sn * v;
+            col[1] = cs * v - sn * u;
+        }
+    }
+}
+
+/// `x[r0..r1, (k, k+1)] ← x[r0..r1, (k, k+1)]·[[cs, −sn], [sn, cs]]` on zipped column
+/// slices.
+fn rotate_cols(x: &mut Mat<f64>, (r0, r1): (usize, usize), k: usize, cs: f64, sn: f64) {
+    if r1 <= r0 {
+        return;
+    }
+    if let Some([x0, x1]) = col_slices::<2>(x, r0, r1, k) {
+        // `dispatch` compiles the loop for the widest SIMD level of the CPU; no fused
+        // multiply-adds are formed, so the rounding is that of the scalar loop.
+        Arch::new().dispatch(
+            #[inline(always)]
+            || {
+                for (a, b) in x0.iter_mut().zip(x1.iter_mut()) {
+                    let (u, v) = (*a, *b);
+                    *a = cs * u + sn * v;
+                    *b = cs * v - sn * u;
+                }
+            },
+        );
+    } else {
+        for i in r0..r1 {
+            let (a, b) = (x[(i, k)], x[(i, k + 1)]);
+            x[(i, k)] = cs * a + sn * b;
+            x[(i, k + 1)] = cs * b - sn * a;
+        }
+    }
+}
+
+/// The rows `r0..r1` of the columns `j..j+M` of `x` as mutable slices, or `None` if a column
+/// is not contiguous (never for an owned `Mat`) or the range is out of bounds.
+fn col_slices<const M: usize>(
+    x: &mut Mat<f64>,
+    r0: usize,
+    r1: usize,
+    j: usize,
+) -> Option<[&mut [f64]; M]> {
+    if r1 < r0 || r1 > x.nrows() || j + M > x.ncols() {
+        return None;
+    }
+    let mut cols = x
+        .as_mut()
+        .submatrix_mut(r0, j, r1 - r0, M)
+        .col_iter_mut()
+        .map(|c| c.try_as_col_major_mut().map(|c| c.as_slice_mut()));
+    let out: [Option<&mut [f64]>; M] = std::array::from_fn(|_| cols.next().flatten());
+    if out.iter().any(Option::is_none) {
+        return None;
+    }
+    Some(out.map(Option::unwrap_or_default))
+}
+
 /// Row-major small dense matrix of size at most 4×4.
 type Small = [[f64; 4]; 4];
 
-/// Computes the orthogonal `Q̃` (m×m, m = n₁+n₂) of a Bai–Demmel swap and runs the stability
-/// tests on the block `D = t[j..j+m, j..j+m]`.
-fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small, LinalgError> {
-    let m = n1 + n2;
+/// Computes the orthogonal `Q̃` (m×m, m = n₁+n₂ with `n₁ = N1`, `n₂ = N2`) of a Bai–Demmel
+/// swap and runs the stability tests on the block `D = t[j..j+m, j..j+m]`.
+fn swap_transform<const N1: usize, const N2: usize>(
+    t: &Mat<f64>,
+    j: usize,
+) -> Result<Small, LinalgError> {
+    let (n1, n2, m) = (N1, N2, N1 + N2);
     let mut d: Small = [[0.0; 4]; 4];
     let mut dnorm = 0.0f64;
     for r in 0..m {
@@ -158,7 +314,7 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
         tol::SCHUR_SWAP_THRESHOLD
     };
 
-    let x = solve_small_sylvester(&d, n1, n2, smlnum);
+    let x = solve_small_sylvester::<N1, N2>(&d, smlnum);
 
     // QR of M = [−X; I] (m×n₂) by Householder reflectors; Q̃ = H₀·H₁.
     let mut mm = [[0.0f64; 2]; 4];
@@ -205,13 +361,13 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
     }
 
     // D' = Q̃ᵀ D Q̃.
-    let dq = mul(&d, &q, m, false, false);
-    let dp = mul(&q, &dq, m, true, false);
+    let dq = mul::<false, false>(&d, &q, m);
+    let dp = mul::<true, false>(&q, &dq, m);
     // Weak test: the new subdiagonal block D'[n₂.., ..n₂] must be negligible.
     let mut weak = 0.0f64;
-    for r in n2..m {
-        for c in 0..n2 {
-            weak = nan_max(weak, dp[r][c].abs());
+    for row in dp.iter().take(m).skip(n2) {
+        for v in row.iter().take(n2) {
+            weak = nan_max(weak, v.abs());
         }
     }
     if weak.is_nan() || weak > thresh {
@@ -219,12 +375,12 @@ fn swap_transform(t: &Mat<f64>, j: usize, n1: usize, n2: usize) -> Result<Small,
     }
     // Strong test: Q̃·D''·Q̃ᵀ must reproduce D, with D'' = D' without that block.
     let mut dpp = dp;
-    for r in n2..m {
-        for c in 0..n2 {
-            dpp[r][c] = 0.0;
+    for row in dpp.iter_mut().take(m).skip(n2) {
+        for v in row.iter_mut().take(n2) {
+            *v = 0.0;
         }
     }
-    let back = mul(&mul(&q, &dpp, m, false, false), &q, m, false, true);
+    let back = mul::<false, true>(&mul::<false, false>(&q, &dpp, m), &q, m);
     let mut strong = 0.0f64;
     for r in 0..m {
         for c in 0..m {
@@ -243,14 +399,15 @@ fn nan_max(acc: f64, x: f64) -> f64 {
 }
 
 /// `op(a)·op(b)` for the leading m×m parts (`op` = transpose when the flag is set).
-fn mul(a: &Small, b: &Small, m: usize, ta: bool, tb: bool) -> Small {
+#[inline(always)]
+fn mul<const TA: bool, const TB: bool>(a: &Small, b: &Small, m: usize) -> Small {
     let mut c: Small = [[0.0; 4]; 4];
     for i in 0..m {
         for j in 0..m {
             let mut s = 0.0;
             for k in 0..m {
-                let x = if ta { a[k][i] } else { a[i][k] };
-                let y = if tb { b[j][k] } else { b[k][j] };
+                let x = if TA { a[k][i] } else { a[i][k] };
+                let y = if TB { b[j][k] } else { b[k][j] };
                 s += x * y;
             }
             c[i][j] = s;
@@ -259,11 +416,15 @@ fn mul(a: &Small, b: &Small, m: usize, ta: bool, tb: bool) -> Small {
     c
 }
 
-/// Solves `T₁₁X − XT₂₂ = T₁₂` for the n₁×n₂ `X`, with `T₁₁ = d[..n₁, ..n₁]`,
-/// `T₂₂ = d[n₁.., n₁..]` and `T₁₂ = d[..n₁, n₁..]`, through the Kronecker system
-/// `(I ⊗ T₁₁ − T₂₂ᵀ ⊗ I)·vec X = vec T₁₂` by Gaussian elimination with complete pivoting,
-/// pivots raised to at least `smin` (LAPACK `dlasy2`'s approach).
-fn solve_small_sylvester(d: &Small, n1: usize, n2: usize, smlnum: f64) -> [[f64; 2]; 2] {
+/// Solves `T₁₁X − XT₂₂ = T₁₂` for the n₁×n₂ `X` (`n₁ = N1`, `n₂ = N2`), with
+/// `T₁₁ = d[..n₁, ..n₁]`, `T₂₂ = d[n₁.., n₁..]` and `T₁₂ = d[..n₁, n₁..]`, through the
+/// Kronecker system `(I ⊗ T₁₁ − T₂₂ᵀ ⊗ I)·vec X = vec T₁₂` by Gaussian elimination with
+/// complete pivoting, pivots raised to at least `smin` (LAPACK `dlasy2`'s approach).
+fn solve_small_sylvester<const N1: usize, const N2: usize>(
+    d: &Small,
+    smlnum: f64,
+) -> [[f64; 2]; 2] {
+    let (n1, n2) = (N1, N2);
     let k = n1 * n2;
     let mut tmax = 0.0f64;
     for r in 0..n1 + n2 {
@@ -337,41 +498,105 @@ fn solve_small_sylvester(d: &Small, n1: usize, n2: usize, smlnum: f64) -> [[f64;
     x
 }
 
-/// `t[j..j+m, j..n] ← Q̃ᵀ·t[j..j+m, j..n]`.
-fn apply_left_t(t: &mut Mat<f64>, q: &Small, j: usize, m: usize) {
-    let n = t.ncols();
-    let mut col = [0.0f64; 4];
-    for c in j..n {
-        for r in 0..m {
-            col[r] = t[(j + r, c)];
+/// `t[j..j+M, j..n] ← Q̃ᵀ·t[j..j+M, j..n]`, on the contiguous column pieces.
+fn apply_left_t<const M: usize>(t: &mut Mat<f64>, q: &Small, j: usize) {
+    let (nr, nc) = (t.nrows(), t.ncols());
+    if j + M > nr || j >= nc {
+        return;
+    }
+    for mut col in t.as_mut().submatrix_mut(j, j, M, nc - j).col_iter_mut() {
+        let mut piece = [0.0f64; M];
+        for (r, p) in piece.iter_mut().enumerate() {
+            *p = col[r];
         }
-        for r in 0..m {
-            let mut s = 0.0;
-            for k in 0..m {
-                s += q[k][r] * col[k];
+        let new: [f64; M] = std::array::from_fn(|r| {
+            let mut s = q[0][r] * piece[0];
+            for k in 1..M {
+                s += q[k][r] * piece[k];
             }
-            t[(j + r, c)] = s;
+            s
+        });
+        match col.as_mut().try_as_col_major_mut() {
+            Some(c) => c.as_slice_mut().copy_from_slice(&new),
+            None => {
+                for (r, v) in new.iter().enumerate() {
+                    col[r] = *v;
+                }
+            }
         }
     }
 }
 
-/// `x[0..rows, j..j+m] ← x[0..rows, j..j+m]·Q̃`.
-fn apply_right(x: &mut Mat<f64>, q: &Small, j: usize, m: usize, rows: usize) {
-    let mut row = [0.0f64; 4];
-    for i in 0..rows {
-        for c in 0..m {
-            row[c] = x[(i, j + c)];
-        }
-        for c in 0..m {
-            let mut s = 0.0;
-            for k in 0..m {
+/// `x[r0..r1, j..j+3] ← x[r0..r1, j..j+3]·Q̃` on zipped column slices (vectorised across
+/// rows; each entry is the scalar product `Σₖ xₖ·q[k][c]` summed in order `k = 0, 1, 2`).
+fn apply_right3(x: &mut Mat<f64>, q: &Small, j: usize, (r0, r1): (usize, usize)) {
+    if r1 <= r0 {
+        return;
+    }
+    let Some([x0, x1, x2]) = col_slices::<3>(x, r0, r1, j) else {
+        apply_right_indexed::<3>(x, q, j, (r0, r1));
+        return;
+    };
+    let q = *q;
+    Arch::new().dispatch(
+        #[inline(always)]
+        || {
+            for ((a, b), c) in x0.iter_mut().zip(x1.iter_mut()).zip(x2.iter_mut()) {
+                let (u, v, w) = (*a, *b, *c);
+                *a = u * q[0][0] + v * q[1][0] + w * q[2][0];
+                *b = u * q[0][1] + v * q[1][1] + w * q[2][1];
+                *c = u * q[0][2] + v * q[1][2] + w * q[2][2];
+            }
+        },
+    );
+}
+
+/// `x[r0..r1, j..j+4] ← x[r0..r1, j..j+4]·Q̃`, as [`apply_right3`].
+fn apply_right4(x: &mut Mat<f64>, q: &Small, j: usize, (r0, r1): (usize, usize)) {
+    if r1 <= r0 {
+        return;
+    }
+    let Some([x0, x1, x2, x3]) = col_slices::<4>(x, r0, r1, j) else {
+        apply_right_indexed::<4>(x, q, j, (r0, r1));
+        return;
+    };
+    let q = *q;
+    Arch::new().dispatch(
+        #[inline(always)]
+        || {
+            for (((a, b), c), d) in
+                x0.iter_mut().zip(x1.iter_mut()).zip(x2.iter_mut()).zip(x3.iter_mut())
+            {
+                let (u, v, w, y) = (*a, *b, *c, *d);
+                *a = u * q[0][0] + v * q[1][0] + w * q[2][0] + y * q[3][0];
+                *b = u * q[0][1] + v * q[1][1] + w * q[2][1] + y * q[3][1];
+                *c = u * q[0][2] + v * q[1][2] + w * q[2][2] + y * q[3][2];
+                *d = u * q[0][3] + v * q[1][3] + w * q[2][3] + y * q[3][3];
+            }
+        },
+    );
+}
+
+/// `x[r0..r1, j..j+M] ← x[r0..r1, j..j+M]·Q̃` with indexed access: the fallback of
+/// [`apply_right3`]/[`apply_right4`] for non-contiguous columns (never taken for an owned
+/// `Mat`) and their cross-check in the tests.
+fn apply_right_indexed<const M: usize>(
+    x: &mut Mat<f64>,
+    q: &Small,
+    j: usize,
+    (r0, r1): (usize, usize),
+) {
+    for i in r0..r1.min(x.nrows()) {
+        let row: [f64; M] = std::array::from_fn(|c| x[(i, j + c)]);
+        for c in 0..M {
+            let mut s = row[0] * q[0][c];
+            for k in 1..M {
                 s += row[k] * q[k][c];
             }
             x[(i, j + c)] = s;
         }
     }
 }
-
 /// Reorders the real Schur form `s` so that the eigenvalues chosen by `select` lead:
 /// afterwards `T[..m, ..m]` holds exactly the selected eigenvalues and the first `m` columns
 /// of `Z` span the corresponding invariant subspace of `A = Z T Zᵀ`.
@@ -512,7 +737,9 @@ fn reorder_in_window(
         t: s.t.as_ref().submatrix(w0, w0, len, len).to_owned(),
         z: Mat::<f64>::identity(len, len),
     };
-    let r = reorder_unblocked(&mut local, select);
+    // The window's transformation starts as the identity: update only its nonzero rows.
+    let mut ext = ZExtent::identity(len);
+    let r = reorder_swaps(&mut local, select, Some(&mut ext));
     s.t.as_mut().submatrix_mut(w0, w0, len, len).copy_from(&local.t);
     super::multishift::apply_window_transform(&mut s.t, &mut s.z, w0, w1, local.z.as_ref());
     r
@@ -522,6 +749,16 @@ fn reorder_in_window(
 fn reorder_unblocked(
     s: &mut RealSchur,
     select: &dyn Fn(c64) -> bool,
+) -> Result<usize, LinalgError> {
+    reorder_swaps(s, select, None)
+}
+
+/// [`reorder_unblocked`], with the rows of `Z` that the swaps update restricted by `ext`
+/// (see [`ZExtent`]) when `Z` is a transformation accumulated from the identity.
+fn reorder_swaps(
+    s: &mut RealSchur,
+    select: &dyn Fn(c64) -> bool,
+    mut ext: Option<&mut ZExtent>,
 ) -> Result<usize, LinalgError> {
     // (size, selected) per block, in diagonal order.
     let mut list: Vec<(usize, bool)> = blocks_of(&s.t)
@@ -539,21 +776,24 @@ fn reorder_unblocked(
         while p > done {
             let prev = here - list[p - 1].0;
             let (moving, other) = (list[p].0, list[p - 1].0);
-            swap_adjacent_blocks(&mut s.t, &mut s.z, prev)?;
+            swap_blocks_tracked(&mut s.t, &mut s.z, prev, ext.as_deref_mut())?;
             // Re-read the sizes: a 2×2 block may have split into two 1×1 blocks.
-            let mut new_entries = Vec::with_capacity(4);
+            let mut new_entries = [(0usize, false); 4];
+            let mut count = 0;
             let mut r = prev;
-            while r < prev + moving {
+            while r < prev + moving + other && count < 4 {
                 let size = block_size_at(&s.t, r);
-                new_entries.push((size, true));
+                new_entries[count] = (size, r < prev + moving);
+                count += 1;
                 r += size;
             }
-            while r < prev + moving + other {
-                let size = block_size_at(&s.t, r);
-                new_entries.push((size, false));
-                r += size;
+            if count == 2 {
+                // No split (the common case): the two entries trade places.
+                list[p - 1] = new_entries[0];
+                list[p] = new_entries[1];
+            } else {
+                list.splice(p - 1..=p, new_entries[..count].iter().copied());
             }
-            list.splice(p - 1..=p, new_entries);
             // The leading piece of the moving block is now at p − 1; a split-off second piece
             // (selected) is left behind and picked up by the outer loop.
             p -= 1;
