@@ -2,12 +2,20 @@
 //! reports, per file: order, fit error, LP solves, time, and the μ bound the fitted D gives,
 //! `max_k σ̄(D̂ M D̂⁻¹)(ω_k)` against the sweep's `max_k μ̄(ω_k)` (dkit issue #8).
 //!
-//! `cargo run --release -p dscale --example fit_dk_data -- FILE.json... [--weighted]`
+//! `cargo run --release -p dscale --example fit_dk_data -- FILE.json... [--weighted | --band=δ]`
+//!
+//! `--band=δ`: fits within the sensitivity bands of target μ(ω)·(1 + δ)
+//! ([`dscale::scaling_bands`], [`dscale::fit_scalings_band`]; structure `[1 1; 1 1; 2 2]`,
+//! the last block the reference) and also reports the bands' narrowest and median widths
+//! and the fits' largest excess over them.
 
 use std::io::Write;
 use std::time::Instant;
 
-use dscale::{FitOptions, ScalarFit, fit_magnitude, fit_magnitude_weighted};
+use dscale::{
+    BlockStructure, FitOptions, ScalarFit, Scalings, fit_magnitude, fit_magnitude_weighted,
+    fit_scalings_band, scaling_bands,
+};
 use faer::{Mat, c64};
 use serde_json::Value;
 
@@ -21,6 +29,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // `--kappa=K`: allowances K·ln(μ_max/μ_k), by passing μ_max^(1−K)·μ_k^K as the μ curve.
     let kappa: f64 =
         args.iter().find_map(|a| a.strip_prefix("--kappa=")).map_or(Ok(1.0), str::parse)?;
+    let band: Option<f64> =
+        args.iter().find_map(|a| a.strip_prefix("--band=")).map(str::parse).transpose()?;
     let out = std::io::stdout();
     let mut out = out.lock();
     for path in args.iter().filter(|a| !a.starts_with("--")) {
@@ -38,7 +48,69 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let reference = d.len() - 1;
         let t0 = Instant::now();
         let mut fits: Vec<Option<ScalarFit>> = Vec::new();
+        if let Some(delta) = band {
+            let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]])?;
+            let ms: Vec<Mat<c64>> = (0..omega.len())
+                .map(|k| {
+                    Mat::from_fn(rows, cols, |i, j| {
+                        c64::new(re[k][i * cols + j], im[k][i * cols + j])
+                    })
+                })
+                .collect();
+            let sc: Vec<Scalings> = (0..omega.len())
+                .map(|k| {
+                    let blocks = d
+                        .iter()
+                        .map(|db| Mat::from_fn(1, 1, |_, _| c64::new(db[k], 0.0)))
+                        .collect();
+                    Scalings::from_blocks(&blk, blocks)
+                })
+                .collect::<Result<_, _>>()?;
+            let target: Vec<f64> = mu.iter().map(|m| m * (1.0 + delta)).collect();
+            let bands = scaling_bands(&ms, &sc, &target, reference)?;
+            let fit = fit_scalings_band(&omega, &bands, &opts)?;
+            let mut shrink = bands.shrink.clone();
+            shrink.sort_by(f64::total_cmp);
+            write!(out, "  shrink min {:.3} median {:.3}", shrink[0], shrink[shrink.len() / 2])?;
+            for b in 0..reference {
+                let mut widths: Vec<f64> = bands.lower[b]
+                    .iter()
+                    .zip(&bands.upper[b])
+                    .map(|(l, h)| 0.5 * (h / l).ln())
+                    .collect();
+                widths.sort_by(f64::total_cmp);
+                write!(
+                    out,
+                    "  band {b}: half-width min {:.4} median {:.4}",
+                    widths[0],
+                    widths[widths.len() / 2]
+                )?;
+            }
+            if args.iter().any(|a| a == "--dump") {
+                // Per point: ω, μ, then per block: centre, lower, upper, fitted |D|.
+                for k in 0..omega.len() {
+                    write!(out, "\n{:.4e} {:.5}", omega[k], mu[k])?;
+                    for b in 0..reference {
+                        let f = &fit.per_block[b].entries[0];
+                        write!(
+                            out,
+                            " | {:.5} {:+.4} {:+.4} {:+.4}",
+                            bands.centre[b][k],
+                            (bands.lower[b][k] / bands.centre[b][k]).ln(),
+                            (bands.upper[b][k] / bands.centre[b][k]).ln(),
+                            (f.magnitude(omega[k]) / bands.centre[b][k]).ln()
+                        )?;
+                    }
+                }
+                writeln!(out)?;
+            }
+            fits = fit.per_block.into_iter().map(|b| b.entries.into_iter().next()).collect();
+            fits[reference] = None;
+        }
         for (b, db) in d.iter().enumerate() {
+            if band.is_some() {
+                break;
+            }
             if b == reference {
                 fits.push(None);
                 continue;

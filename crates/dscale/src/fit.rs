@@ -41,6 +41,15 @@
 //! (measured, dkit issue #8), since the K-step lowers the peak by raising μ elsewhere, which
 //! a D̂ loose away from the peak penalises.
 //!
+//! [`fit_magnitude_band`] and [`fit_scalings_band`] (`fit/band.rs`) fit within per-point
+//! bands instead of to points: [`scaling_bands`] computes, from the closed loop M(jω) and the
+//! optimal scalings, a box of scalings on which σ̄(D M D⁻¹) stays below a target, and the fit
+//! only has to stay inside it (the exact form of μ-Tools' sensitivity weighting);
+//! [`fit_magnitude_band_centred`] is the fit weighted by the bands' widths. On the
+//! distillation example the bands are narrow in late D-K iterations (half-widths ≈ 2δ for a
+//! target μ(1 + δ): the bound has a kink at the optimal D), and D-K with band fits ends
+//! higher than with the plain fit (dkit issue #8; measured in `musyn`'s `DFitMethod`).
+//!
 //! For a block structure ([`fit_scalings`]): a full block has a scalar D (one fit per block,
 //! applied as dᵢ(s)·I on its channels). A repeated scalar block has a Hermitian k×k D; it is
 //! fitted by its diagonal only, entry by entry, and the off-diagonal (coupling) terms are
@@ -48,9 +57,15 @@
 //! than the frequency-wise optimal one. Complex structures of full blocks (the usual
 //! robust-performance setting) are fitted exactly as described.
 
+mod band;
 mod least_squares;
 mod log_chebyshev;
 mod spectral;
+
+pub use band::{
+    ScalingBands, fit_magnitude_band, fit_magnitude_band_centred, fit_scalings_band,
+    fit_scalings_band_centred, scaling_bands,
+};
 
 use crate::error::DscaleError;
 use crate::scalings::Scalings;
@@ -222,18 +237,26 @@ fn realize_fit(
     omega: &[f64],
     d: &[f64],
     allow: &[f64],
+    weights: Option<(&[f64], &[f64])>,
 ) -> Result<(Ss, Ss, spectral::Factor, f64, f64), DscaleError> {
     let f = spectral::factor(num, den, omega_c, g)?;
     let sys = spectral::realize(&f.zeros, &f.poles, f.gain)?;
     let inv = spectral::realize(&f.poles, &f.zeros, 1.0 / f.gain)?;
     let r = freqresp(&sys, omega)?;
     let (mut err, mut werr) = (0.0_f64, 0.0_f64);
-    for ((v, dk), a) in r.values.iter().zip(d).zip(allow) {
-        let e = (v[(0, 0)].norm().ln() - dk.ln()).abs();
-        err = err.max(e);
-        werr = werr.max(e - a);
+    for (k, ((v, dk), a)) in r.values.iter().zip(d).zip(allow).enumerate() {
+        let e = v[(0, 0)].norm().ln() - dk.ln();
+        err = err.max(e.abs());
+        werr = werr.max(excess(e, *a, k, weights));
     }
     Ok((sys, inv, f, err, werr))
+}
+
+/// The weighted error of a signed log error `e` at sample k beyond the allowance `a`:
+/// `max((e − a)/w_u, (−e − a)/w_l, 0)` (weights 1 when `None`).
+fn excess(e: f64, a: f64, k: usize, weights: Option<(&[f64], &[f64])>) -> f64 {
+    let (wl, wu) = weights.map_or((1.0, 1.0), |(l, u)| (l[k], u[k]));
+    ((e - a) / wu).max((-e - a) / wl).max(0.0)
 }
 
 /// Fits a stable, minimum-phase D(s) of order ≤ 5 to magnitude samples `d[k] = d(ω_k)`.
@@ -281,7 +304,7 @@ pub fn fit_magnitude(
     opts: &FitOptions,
 ) -> Result<ScalarFit, DscaleError> {
     check_samples(omega, d)?;
-    fit_impl(omega, d, &vec![0.0; d.len()], opts)
+    fit_impl(omega, d, &vec![0.0; d.len()], None, opts)
 }
 
 /// As [`fit_magnitude`], with the error at each frequency measured in excess of the
@@ -304,7 +327,7 @@ pub fn fit_magnitude_weighted(
 ) -> Result<ScalarFit, DscaleError> {
     check_samples(omega, d)?;
     check_mu(mu, d.len())?;
-    fit_impl(omega, d, &allowances(mu), opts)
+    fit_impl(omega, d, &allowances(mu), None, opts)
 }
 
 fn check_mu(mu: &[f64], n: usize) -> Result<(), DscaleError> {
@@ -327,11 +350,13 @@ fn allowances(mu: &[f64]) -> Vec<f64> {
     mu.iter().map(|m| tol::FIT_MU_ALLOWANCE_FRACTION * (peak / m).ln()).collect()
 }
 
-/// The fit with per-point error allowances `allow_k ≥ 0` (nepers of |D|).
+/// The fit with per-point error allowances `allow_k ≥ 0` (nepers of |D|) and optional
+/// weights `(w_l, w_u)` (> 0) of the error below and above the allowance.
 fn fit_impl(
     omega: &[f64],
     d: &[f64],
     allow: &[f64],
+    weights: Option<(&[f64], &[f64])>,
     opts: &FitOptions,
 ) -> Result<ScalarFit, DscaleError> {
     let (orders, fixed) = match opts.order {
@@ -360,10 +385,44 @@ fn fit_impl(
     // there are no allowances).
     let lo_max = logs.iter().zip(allow).map(|(l, a)| l - a).fold(f64::NEG_INFINITY, f64::max);
     let hi_min = logs.iter().zip(allow).map(|(l, a)| l + a).fold(f64::INFINITY, f64::min);
-    let ln_c0 = 0.5 * (lo_max + hi_min);
+    let mut ln_c0 = 0.5 * (lo_max + hi_min);
+    let weighted_error = |c: f64| {
+        logs.iter()
+            .zip(allow)
+            .enumerate()
+            .map(|(k, (l, a))| excess(c - l, *a, k, weights))
+            .fold(0.0_f64, f64::max)
+    };
+    if let Some((wl, wu)) = weights {
+        // Weighted: bisection on the level t, feasible iff the shifted bands
+        // [ln d_k − a_k − w_l t, ln d_k + a_k + w_u t] intersect.
+        let interval = |t: f64| {
+            let lo = (0..logs.len())
+                .map(|k| logs[k] - allow[k] - wl[k] * t)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let hi = (0..logs.len())
+                .map(|k| logs[k] + allow[k] + wu[k] * t)
+                .fold(f64::INFINITY, f64::min);
+            (lo, hi)
+        };
+        let (mut t_lo, mut t_hi) = (0.0_f64, weighted_error(ln_c0));
+        for _ in 0..tol::FIT_ORDER0_BISECTION_STEPS {
+            let mid = 0.5 * (t_lo + t_hi);
+            let (lo, hi) = interval(mid);
+            if lo <= hi {
+                t_hi = mid;
+            } else {
+                t_lo = mid;
+            }
+        }
+        let (lo, hi) = interval(t_hi);
+        if lo <= hi {
+            ln_c0 = 0.5 * (lo + hi);
+        }
+    }
     let c0 = ln_c0.exp();
     let err0 = logs.iter().map(|l| (l - ln_c0).abs()).fold(0.0_f64, f64::max);
-    let werr0 = logs.iter().zip(allow).map(|(l, a)| (l - ln_c0).abs() - a).fold(0.0_f64, f64::max);
+    let werr0 = weighted_error(ln_c0);
     let one = |v: f64| faer::Mat::from_fn(1, 1, |_, _| v);
     let mut best = ScalarFit {
         system: Ss::gain(one(c0)),
@@ -384,7 +443,7 @@ fn fit_impl(
         return Ok(best);
     }
     let slack: Vec<f64> = allow.iter().map(|a| (2.0 * a).exp()).collect();
-    let mut problem = log_chebyshev::Problem::new(&x, &y, &slack);
+    let mut problem = log_chebyshev::Problem::new_weighted(&x, &y, &slack, weights);
     // Start: the order-0 optimum, N/M = (c0/g)² in the normalised data.
     let mut start: (Vec<f64>, Vec<f64>) = (vec![(c0 / g).powi(2)], vec![1.0]);
     for r in 1..=orders {
@@ -432,7 +491,7 @@ fn fit_impl(
         });
         let mut err_r = best.max_weighted_error;
         if let Some(f) = fit {
-            match realize_fit(&f.num, &f.den, omega_c, g, omega, d, allow) {
+            match realize_fit(&f.num, &f.den, omega_c, g, omega, d, allow, weights) {
                 Ok((sys, inv, fac, err, werr)) if werr < best.max_weighted_error => {
                     err_r = werr;
                     best = ScalarFit {
@@ -575,10 +634,6 @@ pub fn fit_scalings_cached(
         });
     }
     let mut per_block = Vec::with_capacity(s.blocks().len());
-    let mut left: Vec<Ss> = Vec::new();
-    let mut left_inv: Vec<Ss> = Vec::new();
-    let mut right: Vec<Ss> = Vec::new();
-    let mut right_inv: Vec<Ss> = Vec::new();
     for (i, b) in s.blocks().iter().enumerate() {
         let k = b.rows().min(b.cols());
         let n_entries = match b {
@@ -605,19 +660,39 @@ pub fn fit_scalings_cached(
             };
             entries.push(fit);
         }
+        per_block.push(BlockFit { block: i, entries });
+    }
+    assemble(s, per_block)
+}
+
+/// `D_l`, `D_r` and their inverses from the scalar fits of each block (a full block's
+/// one fit repeated on its channels, a repeated scalar block's fits on its diagonal), with
+/// the largest order and errors.
+fn assemble(s: &BlockStructure, per_block: Vec<BlockFit>) -> Result<DFit, DscaleError> {
+    let mut left: Vec<Ss> = Vec::new();
+    let mut left_inv: Vec<Ss> = Vec::new();
+    let mut right: Vec<Ss> = Vec::new();
+    let mut right_inv: Vec<Ss> = Vec::new();
+    for (b, fits) in s.blocks().iter().zip(&per_block) {
+        let entries = &fits.entries;
         match b {
             Block::Full { rows, cols } => {
+                let Some(e) = entries.first() else {
+                    return Err(DscaleError::FitInput {
+                        detail: format!("no fit for full block {}", fits.block),
+                    });
+                };
                 for _ in 0..*cols {
-                    left.push(entries[0].system.clone());
-                    left_inv.push(entries[0].inverse.clone());
+                    left.push(e.system.clone());
+                    left_inv.push(e.inverse.clone());
                 }
                 for _ in 0..*rows {
-                    right.push(entries[0].system.clone());
-                    right_inv.push(entries[0].inverse.clone());
+                    right.push(e.system.clone());
+                    right_inv.push(e.inverse.clone());
                 }
             }
             _ => {
-                for e in &entries {
+                for e in entries {
                     left.push(e.system.clone());
                     left_inv.push(e.inverse.clone());
                     right.push(e.system.clone());
@@ -625,7 +700,6 @@ pub fn fit_scalings_cached(
                 }
             }
         }
-        per_block.push(BlockFit { block: i, entries });
     }
     let cat = |v: &[Ss]| -> Result<Ss, DscaleError> {
         let refs: Vec<&Ss> = v.iter().collect();

@@ -13,7 +13,8 @@
 //!   D–G of [`upper_mixed`] with real blocks), SDPs solved with clarabel on the BLAS/LAPACK
 //!   symbols of `lapack-faer`.
 //! * [`fit`] — D-scale fitting: log-Chebyshev LP fit of |D(jω)| and spectral factorisation
-//!   to a stable, minimum-phase D(s) ([`fit_magnitude`], [`fit_scalings`]).
+//!   to a stable, minimum-phase D(s) ([`fit_magnitude`], [`fit_scalings`]); sensitivity
+//!   bands of the scalings and the fit within them ([`scaling_bands`], [`fit_scalings_band`]).
 //! * [`lmi`] — the SDP assembler [`SdpBuilder`](lmi::SdpBuilder) (Hermitian and real
 //!   symmetric LMIs, linear rows) on clarabel, with point verification; also used by
 //!   `synth`'s LMI H∞ synthesis.
@@ -41,8 +42,9 @@ use lapack_faer as _;
 pub use bound::{SdpFailure, SolverStatus, UpperBound, UpperMethod};
 pub use error::DscaleError;
 pub use fit::{
-    BlockFit, DFit, FitCache, FitOptions, FitOrder, ScalarFit, fit_magnitude,
-    fit_magnitude_weighted, fit_scalings, fit_scalings_cached,
+    BlockFit, DFit, FitCache, FitOptions, FitOrder, ScalarFit, ScalingBands, fit_magnitude,
+    fit_magnitude_band, fit_magnitude_band_centred, fit_magnitude_weighted, fit_scalings,
+    fit_scalings_band, fit_scalings_band_centred, fit_scalings_cached, scaling_bands,
 };
 pub use fit_g::{GFit, GFitOptions, fit_h_magnitude, fit_para_skew};
 pub use scalings::{GScalings, Scalings, certify};

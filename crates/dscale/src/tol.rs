@@ -208,6 +208,43 @@ pub const FIT_COEFF_FLOOR: f64 = 1e-8;
 /// peak everywhere, and D-K iteration slowed down (distillation, dkit issue #8).
 pub const FIT_MU_ALLOWANCE_FRACTION: f64 = 0.5;
 
+/// Acceptance of a band fit ([`crate::fit::fit_magnitude_band`]): the automatic order is the
+/// smallest whose largest excess over the bands, `max_k max(ln(|D(jω_k)|/hi_k),
+/// ln(lo_k/|D(jω_k)|), 0)`, is at most this (nepers of |D|), i.e. "inside every band" up to
+/// the LP's resolution: the log-Chebyshev bracket stops at [`FIT_T_ABS`] on |D|², half of
+/// that on |D|, so a converged feasible fit always passes.
+pub const FIT_BAND_ACCEPT: f64 = FIT_T_ABS;
+
+/// Bisection steps of the order-0 optimum of a weighted fit
+/// ([`crate::fit::fit_magnitude_band_centred`]; the unweighted one is in closed form):
+/// 60 halvings take the level from its start to the last bits of a double.
+pub const FIT_ORDER0_BISECTION_STEPS: usize = 60;
+
+/// Smallest half-width of a sensitivity band used as a weight by
+/// [`crate::fit::fit_magnitude_band_centred`] (nepers of |D|): a band that collapsed to
+/// its centre (the target was not above the bound there) is given this half-width, so the
+/// fit must pass within it. 10⁻⁴ is the resolution of the fit's LP bracket
+/// ([`FIT_T_ABS`]).
+pub const FIT_BAND_MIN_HALF_WIDTH: f64 = 1e-4;
+
+/// Largest half-width of a sensitivity band ([`crate::fit::scaling_bands`]), in nepers of
+/// |dᵢ| from the frequency-wise optimal scaling. Where a block is inactive (σ̄(D M D⁻¹)
+/// does not depend on its scaling) the feasible interval is unbounded; the cap keeps the
+/// fitted D within a factor e of the optimal one there, so the scaled plant of the next
+/// K-step stays as well conditioned as with a fit of the optimal scalings themselves.
+pub const FIT_BAND_MAX_LOG: f64 = 1.0;
+
+/// Bisection steps of a sensitivity band: each of the per-coordinate end points
+/// (on [0, [`FIT_BAND_MAX_LOG`]]) and the box's shrink factor (on [0, 1]) is bisected this
+/// many times, keeping the feasible end. 2⁻²⁰ ≈ 10⁻⁶ neper is far below any fit error; each
+/// step is one SVD of M.
+pub const FIT_BAND_BISECTION_STEPS: usize = 20;
+
+/// Largest number of non-reference blocks for which [`crate::fit::scaling_bands`] checks the
+/// 2^q corners of the box: beyond it the corner check costs more than the fits
+/// (2¹⁰ SVDs per bisection step).
+pub const FIT_BAND_MAX_BLOCKS: usize = 10;
+
 /// [`crate::fit_scalings`] reuses the fit of an earlier block for data that agree with that
 /// block's data to `max_k |ln d_k − ln d'_k| ≤ FIT_REUSE_LOG`, and
 /// [`crate::fit::fit_scalings_cached`] the inverted fit for data that agree so with their
@@ -260,3 +297,22 @@ pub const G_FIT_EXCHANGE_GAIN: f64 = 1e-9;
 /// support and stops neighbouring poles from taking large cancelling coefficients, whose
 /// Γ̂ would swing between the grid points.
 pub const G_FIT_REGULARIZATION: f64 = 1e-4;
+
+/// Stall test of the LMI bound's bracketing (`upper_bound_lmi`): once a β has been shown
+/// infeasible, the bracketing stops (status `ReducedAccuracy`) when `LMI_STALL_SOLVES`
+/// consecutive SDP solves have neither halved the bracket `β_hi − β_lo` nor lowered the
+/// certified `β_hi` by the bracket tolerance (`LmiOptions::tol`). False position with
+/// the Illinois step and the bisection fallback shrinks a bracket by far more than that
+/// whenever the SDPs' feasibility decisions and certificates are reliable; where they are
+/// not (mixed problems whose optimal (D, G) are unbounded, |G|/d² ~ 10⁵, measured on the
+/// spring–mass–damper of `dsl-examples/mixed_msd.mu`), the bracket froze at 10⁻⁵–10⁻⁴
+/// relative and the remaining solves up to `LMI_MAX_SOLVES` changed neither end: 6 solves
+/// without progress cost little and leave the certified bound as it was.
+pub const LMI_STALL_SOLVES: usize = 6;
+
+/// Largest relative bracket `(β_hi − β_lo)/β_hi` at which the stall test
+/// ([`LMI_STALL_SOLVES`]) may stop the LMI bound: a stalled bound is then within this of the
+/// LMI optimum. The frozen brackets measured on `mixed_msd.mu` were 10⁻⁵–1.5·10⁻⁴, as wide
+/// as those the bracketing ended with after all `LMI_MAX_SOLVES` solves; a stall of a wider
+/// bracket (seen once, at 3·10⁻³, on a cold start that later converged) is not trusted.
+pub const LMI_STALL_BRACKET: f64 = 2e-4;

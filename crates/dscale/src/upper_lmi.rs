@@ -13,7 +13,9 @@
 //! normalisation removes the homogeneity of (X, G), the floor on t keeps the problem bounded
 //! when G alone makes the left side negative definite). The optimal β is the root of t*:
 //! we bracket it between a β shown infeasible (`t* ≥ 0`) and a certified bound, starting from
-//! the fast bound ([`crate::upper_bound_fast`]) above and ρ(M) (complex square M) or 0 below,
+//! the fast bound ([`crate::upper_bound_fast`]) above — or the bound certified by a warm-start
+//! (D, G) pair ([`LmiOptions::warm_start_g`], the previous frequency's in a sweep) when that is
+//! lower — and ρ(M) (complex square M) or 0 below,
 //! and shrink the bracket by false position with the Illinois modification (Dowell & Jarratt
 //! 1971), falling back on bisection when an interpolated point leaves the bracket. After each
 //! feasible solve the upper end is replaced by the bound *certified* by the returned (D, G)
@@ -45,11 +47,21 @@ pub struct LmiOptions {
     pub max_solves: usize,
     /// Scalings for the fast bound that starts the bracketing (e.g. the previous frequency).
     pub warm_start: Option<Scalings>,
+    /// G scalings paired with `warm_start` (mixed structures; e.g. the previous frequency's
+    /// LMI solution): the pair's certified bound on this M ([`crate::certify`]) is a second
+    /// candidate for the upper end of the bracket, next to the fast bound. Ignored without
+    /// `warm_start` or real blocks.
+    pub warm_start_g: Option<GScalings>,
 }
 
 impl Default for LmiOptions {
     fn default() -> LmiOptions {
-        LmiOptions { tol: tol::LMI_TOL, max_solves: tol::LMI_MAX_SOLVES, warm_start: None }
+        LmiOptions {
+            tol: tol::LMI_TOL,
+            max_solves: tol::LMI_MAX_SOLVES,
+            warm_start: None,
+            warm_start_g: None,
+        }
     }
 }
 
@@ -67,7 +79,11 @@ impl Default for LmiOptions {
 /// # Tolerances
 /// The bracket `[lower_bracket, bound]` of the LMI optimum is shrunk to relative width
 /// `opts.tol`; each SDP is solved to `tol::SDP_TOL` and a margin within
-/// `tol::SDP_FEAS_MARGIN·β²` of zero counts as infeasible.
+/// `tol::SDP_FEAS_MARGIN·β²` of zero counts as infeasible. The bracketing also stops, with
+/// [`SolverStatus::ReducedAccuracy`], when `tol::LMI_STALL_SOLVES` solves in a row have
+/// neither halved the bracket nor lowered the certified bound by `opts.tol`, once the
+/// bracket is within `tol::LMI_STALL_BRACKET` (the SDPs no longer resolve the optimum:
+/// unbounded optimal (D, G)); the bound is then within that of the LMI optimum.
 ///
 /// # Errors
 /// [`DscaleError::StructureMismatch`] when M does not fit `s`; [`DscaleError::NonFinite`] for
@@ -107,6 +123,9 @@ pub fn upper_bound_lmi(
     if let Some(w) = &opts.warm_start {
         check_same_structure(w, s)?;
     }
+    if let Some(g) = &opts.warm_start_g {
+        check_same_g_structure(g, s)?;
+    }
     let rtol = if opts.tol > 0.0 { opts.tol } else { tol::LMI_TOL };
     let max_solves = if opts.max_solves == 0 { tol::LMI_MAX_SOLVES } else { opts.max_solves };
     let mixed = s.has_real();
@@ -134,6 +153,16 @@ pub fn upper_bound_lmi(
         g: mixed.then(|| GScalings::zero(s)),
         allowance: 0.0,
     };
+    // The warm (D, G) pair, certified on this M: usually far below the complex bound where
+    // G matters, and close to the optimum when M varies little from the previous point.
+    if let (true, Some(d), Some(g)) = (mixed, &opts.warm_start, &opts.warm_start_g) {
+        let mut gn = g.clone();
+        gn.scale(1.0 / smax);
+        let (bound, allowance) = scalings::certify_with_allowance(mn.as_ref(), d, Some(&gn))?;
+        if bound.is_finite() && bound < best.bound {
+            best = Candidate { bound, d: d.clone(), g: Some(gn), allowance };
+        }
+    }
     let mut lo = fast.lower_bracket / smax;
     let mut trial_hi: Option<(f64, f64)> = None;
     let mut trial_lo: Option<(f64, f64)> = None;
@@ -142,6 +171,9 @@ pub fn upper_bound_lmi(
     let mut status = SolverStatus::MaxIterations;
     let mut reduced = false;
     let mut solves = 0;
+    // Stall test: the bracket width and the certified bound when the current window of
+    // solves began, and its first solve.
+    let mut window = (f64::INFINITY, f64::INFINITY, 0usize);
     while solves < max_solves {
         let hi = best.bound;
         // Converged: the bracket is within the tolerance, or within the rounding allowance
@@ -149,6 +181,19 @@ pub fn upper_bound_lmi(
         if hi - lo <= rtol * hi + best.allowance {
             status = SolverStatus::Converged;
             break;
+        }
+        // Stalled: since an infeasible β was found, `LMI_STALL_SOLVES` solves neither halved
+        // the bracket nor lowered the certified bound by the tolerance (the SDPs no longer
+        // resolve the optimum; see the tolerance's note).
+        if trial_lo.is_some() {
+            if hi - lo <= 0.5 * window.0 || hi < window.1 * (1.0 - rtol) {
+                window = (hi - lo, hi, solves);
+            } else if solves - window.2 >= tol::LMI_STALL_SOLVES
+                && hi - lo <= tol::LMI_STALL_BRACKET * hi
+            {
+                status = SolverStatus::ReducedAccuracy;
+                break;
+            }
         }
         let beta = match (trial_lo, trial_hi) {
             (None, _) if probe < 0.5 => (hi * (1.0 - probe)).max(lo),
@@ -217,6 +262,28 @@ pub fn upper_bound_lmi(
         iterations: solves,
         lower_bracket: (lo * smax).min(bound),
     })
+}
+
+/// A warm-start G of structure `s`: one entry per block, a k×k block on (and only on) each
+/// real block of size k.
+fn check_same_g_structure(g: &GScalings, s: &BlockStructure) -> Result<(), DscaleError> {
+    if g.blocks().len() != s.blocks().len() {
+        return Err(DscaleError::ScalingCount { got: g.blocks().len(), need: s.blocks().len() });
+    }
+    for (index, (b, gb)) in s.blocks().iter().zip(g.blocks()).enumerate() {
+        let need = if b.is_real() { b.rows() } else { 0 };
+        let (rows, cols) = gb.as_ref().map_or((0, 0), |m| (m.nrows(), m.ncols()));
+        if rows != need || cols != need {
+            return Err(DscaleError::ScalingMismatch {
+                index,
+                rows,
+                cols,
+                need,
+                block: b.to_string(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// A certified pair of scalings for the normalised M.

@@ -347,3 +347,222 @@ fn automatic_order_on_a_six_decade_grid() {
     }
     assert!(f.lp_solves >= f.order, "{} LPs for order {}", f.lp_solves, f.order);
 }
+
+// ---- sensitivity bands and the band fit (dkit issue #8) ----
+
+/// σ̄ of `D M D⁻¹` for scalar scalings `d` per block of `[1 1; 1 1; 2 2]`.
+fn scaled_sigma(m: &Mat<c64>, d: [f64; 3]) -> f64 {
+    let chan = |i: usize| d[i.min(2)];
+    let x = Mat::from_fn(4, 4, |i, j| m[(i, j)] * (chan(i) / chan(j)));
+    x.singular_values().unwrap()[0]
+}
+
+fn random_complex(g: &mut impl Rng, n: usize) -> Mat<c64> {
+    Mat::from_fn(n, n, |_, _| c64::new(g.random_range(-1.0..1.0), g.random_range(-1.0..1.0)))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Every corner of each frequency's box keeps σ̄(D M D⁻¹) within the target, the given
+    /// (optimal) scalings lie inside the box, and so do random interior points.
+    #[test]
+    fn band_box_corners_satisfy_the_target(seed in any::<u64>(), delta in 1e-3f64..5e-2) {
+        let mut g = rng(seed);
+        let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+        let n = 3;
+        let ms: Vec<Mat<c64>> = (0..n).map(|_| random_complex(&mut g, 4)).collect();
+        let ds: Vec<Scalings> = ms
+            .iter()
+            .map(|m| dscale::upper_bound_fast(m.as_ref(), &blk, &Default::default()).unwrap().d)
+            .collect();
+        let bound: Vec<f64> =
+            ms.iter().zip(&ds).map(|(m, d)| d.apply(m.as_ref()).unwrap().singular_values().unwrap()[0]).collect();
+        let target: Vec<f64> = bound.iter().map(|b| b * (1.0 + delta)).collect();
+        let b = dscale::scaling_bands(&ms, &ds, &target, 2).unwrap();
+        for k in 0..n {
+            prop_assert!((b.bound[k] - bound[k]).abs() <= 1e-10 * bound[k]);
+            prop_assert!(b.shrink[k] > 0.0 && b.shrink[k] <= 1.0);
+            for i in 0..2 {
+                prop_assert!(b.lower[i][k] <= b.centre[i][k] && b.centre[i][k] <= b.upper[i][k]);
+                let c = ds[k].blocks()[i][(0, 0)].norm() / ds[k].blocks()[2][(0, 0)].norm();
+                prop_assert!((b.centre[i][k] / c - 1.0).abs() < 1e-12);
+            }
+            prop_assert_eq!((b.lower[2][k], b.upper[2][k]), (1.0, 1.0));
+            for mask in 0..4 {
+                let pick = |i: usize| if mask & (1 << i) != 0 { b.upper[i][k] } else { b.lower[i][k] };
+                let s = scaled_sigma(&ms[k], [pick(0), pick(1), 1.0]);
+                prop_assert!(s <= target[k] * (1.0 + 1e-12), "corner {mask}: {s} > {}", target[k]);
+            }
+            for _ in 0..8 {
+                let mut inner = |i: usize| {
+                    let t: f64 = g.random_range(0.0..1.0);
+                    (b.lower[i][k].ln() * (1.0 - t) + b.upper[i][k].ln() * t).exp()
+                };
+                let p = [inner(0), inner(1), 1.0];
+                prop_assert!(scaled_sigma(&ms[k], p) <= target[k] * (1.0 + 1e-12));
+            }
+            // Not trivially small: the box reaches the target on at least one face
+            // (unless capped at FIT_BAND_MAX_LOG on every side).
+            let cap = dscale::tol::FIT_BAND_MAX_LOG;
+            let widest = (0..2)
+                .map(|i| (b.upper[i][k] / b.centre[i][k]).ln().max((b.centre[i][k] / b.lower[i][k]).ln()))
+                .fold(0.0_f64, f64::max);
+            prop_assert!(widest > 0.0);
+            let grown = |f: f64| {
+                (0..4).any(|mask| {
+                    let pick = |i: usize| {
+                        let c = b.centre[i][k];
+                        if mask & (1 << i) != 0 { c * (b.upper[i][k] / c).powf(f) } else { c * (b.lower[i][k] / c).powf(f) }
+                    };
+                    scaled_sigma(&ms[k], [pick(0), pick(1), 1.0]) > target[k]
+                })
+            };
+            prop_assert!(widest >= cap * (1.0 - 1e-9) || grown(1.01), "box not maximal at {k}");
+        }
+    }
+
+    /// A band fit that reports itself inside the bands lies in every band; it is stable and
+    /// minimum phase.
+    #[test]
+    fn band_fit_inside_reported_level_lies_in_every_band(seed in any::<u64>(), r in 1usize..=3) {
+        let mut g = rng(seed);
+        let z = random_roots(&mut g, r);
+        let p = random_roots(&mut g, r);
+        let w = logspace(-2.0, 2.0, 41);
+        let d: Vec<f64> = w.iter().map(|&wk| zpk_mag(&z, &p, 1.0, wk)).collect();
+        let half: Vec<f64> = w.iter().map(|_| g.random_range(0.005..0.2)).collect();
+        let lo: Vec<f64> = d.iter().zip(&half).map(|(v, h)| v * (-h).exp()).collect();
+        let hi: Vec<f64> = d.iter().zip(&half).map(|(v, h)| v * h.exp()).collect();
+        let f = dscale::fit_magnitude_band(&w, &lo, &hi, &FitOptions::default()).unwrap();
+        check_fit_is_stable_min_phase(&f);
+        // The data's own order fits inside (the data are in the bands).
+        prop_assert!(f.accepted, "excess {} at order {}", f.max_weighted_error, f.order);
+        prop_assert!(f.order <= r);
+        let acc = dscale::tol::FIT_BAND_ACCEPT;
+        for k in 0..w.len() {
+            let m = f.magnitude(w[k]);
+            prop_assert!(m.ln() >= lo[k].ln() - acc - 1e-12 && m.ln() <= hi[k].ln() + acc + 1e-12);
+        }
+        // Measured excess agrees with the magnitudes.
+        let excess = (0..w.len())
+            .map(|k| {
+                let l = f.magnitude(w[k]).ln();
+                (l - hi[k].ln()).max(lo[k].ln() - l).max(0.0)
+            })
+            .fold(0.0_f64, f64::max);
+        prop_assert!((excess - f.max_weighted_error).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn band_fit_with_point_bands_is_the_plain_fit() {
+    let mut g = rng(7);
+    let z = random_roots(&mut g, 3);
+    let p = random_roots(&mut g, 3);
+    let w = logspace(-2.0, 2.0, 41);
+    // A second-order fit of third-order data: not exact, so the LPs decide the result.
+    let d: Vec<f64> = w.iter().map(|&wk| zpk_mag(&z, &p, 2.0, wk)).collect();
+    for order in [0, 1, 2] {
+        let o = FitOptions { order: FitOrder::Fixed(order), ..FitOptions::default() };
+        let a = fit_magnitude(&w, &d, &o).unwrap();
+        let b = dscale::fit_magnitude_band(&w, &d, &d, &o).unwrap();
+        assert_eq!(a.order, b.order);
+        assert_eq!(a.gain, b.gain);
+        assert_eq!(a.zeros, b.zeros);
+        assert_eq!(a.poles, b.poles);
+        assert_eq!(a.max_log_error, b.max_log_error);
+        // Point bands: the excess over the band is the error.
+        assert_eq!(b.max_weighted_error, b.max_log_error);
+    }
+}
+
+#[test]
+fn band_fit_of_a_structure_keeps_the_reference_constant_and_reports_both_errors() {
+    let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+    let w = logspace(-2.0, 2.0, 21);
+    let mut g = rng(11);
+    let ms: Vec<Mat<c64>> = w.iter().map(|_| random_complex(&mut g, 4)).collect();
+    let ds: Vec<Scalings> = ms
+        .iter()
+        .map(|m| dscale::upper_bound_fast(m.as_ref(), &blk, &Default::default()).unwrap().d)
+        .collect();
+    let target: Vec<f64> = ms
+        .iter()
+        .zip(&ds)
+        .map(|(m, d)| 1.01 * d.apply(m.as_ref()).unwrap().singular_values().unwrap()[0])
+        .collect();
+    let bands = dscale::scaling_bands(&ms, &ds, &target, 2).unwrap();
+    let fit = dscale::fit_scalings_band(&w, &bands, &FitOptions::default()).unwrap();
+    assert_eq!(fit.per_block.len(), 3);
+    assert_eq!(fit.per_block[2].entries[0].order, 0);
+    assert_eq!(fit.per_block[2].entries[0].gain, 1.0);
+    for i in 0..2 {
+        let e = &fit.per_block[i].entries[0];
+        check_fit_is_stable_min_phase(e);
+        let err = w
+            .iter()
+            .zip(&bands.centre[i])
+            .map(|(wk, c)| (e.magnitude(*wk) / c).ln().abs())
+            .fold(0.0_f64, f64::max);
+        assert!((err - e.max_log_error).abs() < 1e-12);
+        // Where the fit is inside the bands, σ̄(D̂ M D̂⁻¹) is within the target.
+        for k in 0..w.len() {
+            let m = e.magnitude(w[k]);
+            let inside = m >= bands.lower[i][k] && m <= bands.upper[i][k];
+            let other = &fit.per_block[1 - i].entries[0];
+            let mo = other.magnitude(w[k]);
+            let inside_other = mo >= bands.lower[1 - i][k] && mo <= bands.upper[1 - i][k];
+            if inside && inside_other {
+                let dd = if i == 0 { [m, mo, 1.0] } else { [mo, m, 1.0] };
+                assert!(scaled_sigma(&ms[k], dd) <= target[k] * (1.0 + 1e-12));
+            }
+        }
+    }
+    assert_eq!(fit.system.noutputs(), 4);
+    assert!(fit.max_weighted_error <= fit.max_log_error + 1e-12);
+}
+
+#[test]
+fn centred_band_fit_is_inside_and_closer_to_the_centre_than_the_band_edges() {
+    let mut g = rng(23);
+    let z = random_roots(&mut g, 2);
+    let p = random_roots(&mut g, 2);
+    let w = logspace(-2.0, 2.0, 41);
+    let c: Vec<f64> = w.iter().map(|&wk| zpk_mag(&z, &p, 1.5, wk)).collect();
+    // Asymmetric bands of 2–10 %: the data's own order fits with t near 0.
+    let lo: Vec<f64> = c.iter().map(|v| v * (-0.02_f64).exp()).collect();
+    let hi: Vec<f64> = c.iter().map(|v| v * 0.1_f64.exp()).collect();
+    let f = dscale::fit_magnitude_band_centred(&w, &c, &lo, &hi, &FitOptions::default()).unwrap();
+    check_fit_is_stable_min_phase(&f);
+    assert!(f.accepted && f.max_weighted_error <= 1.0, "{}", f.max_weighted_error);
+    let mut t = 0.0_f64;
+    for k in 0..w.len() {
+        let e = (f.magnitude(w[k]) / c[k]).ln();
+        t = t.max(if e > 0.0 { e / 0.1 } else { -e / 0.02 });
+        assert!(f.magnitude(w[k]) >= lo[k] && f.magnitude(w[k]) <= hi[k]);
+    }
+    assert!((t - f.max_weighted_error).abs() < 1e-9, "{t} vs {}", f.max_weighted_error);
+    assert!(
+        (f.max_log_error
+            - (0..w.len()).map(|k| (f.magnitude(w[k]) / c[k]).ln().abs()).fold(0.0, f64::max))
+        .abs()
+            < 1e-12
+    );
+    // Third-order data and a fixed second order: weights decide where the error goes; the
+    // weighted level is at most that of the plain fit measured with the same weights.
+    let z3 = random_roots(&mut g, 3);
+    let p3 = random_roots(&mut g, 3);
+    let c3: Vec<f64> = w.iter().map(|&wk| zpk_mag(&z3, &p3, 1.0, wk)).collect();
+    let half: Vec<f64> = w.iter().map(|_| g.random_range(0.01..0.1)).collect();
+    let lo3: Vec<f64> = c3.iter().zip(&half).map(|(v, h)| v * (-h).exp()).collect();
+    let hi3: Vec<f64> = c3.iter().zip(&half).map(|(v, h)| v * h.exp()).collect();
+    let o = FitOptions { order: FitOrder::Fixed(2), ..FitOptions::default() };
+    let fw = dscale::fit_magnitude_band_centred(&w, &c3, &lo3, &hi3, &o).unwrap();
+    let fp = fit_magnitude(&w, &c3, &o).unwrap();
+    let level = |f: &dscale::ScalarFit| {
+        (0..w.len()).map(|k| (f.magnitude(w[k]) / c3[k]).ln().abs() / half[k]).fold(0.0, f64::max)
+    };
+    assert!(level(&fw) <= level(&fp) * (1.0 + 1e-2) + 1e-3, "{} vs {}", level(&fw), level(&fp));
+    check_fit_is_stable_min_phase(&fw);
+}

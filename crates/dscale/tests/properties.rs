@@ -189,3 +189,80 @@ fn timing_twelve_by_twelve_four_full_blocks() {
     );
     assert!(worst <= 1e-3);
 }
+
+/// The mixed structure of `dsl-examples/mixed_msd.mu`: three real scalars and a 2×2 full
+/// (performance) block.
+fn mixed_structure() -> BlockStructure {
+    BlockStructure::new(vec![
+        Block::RepeatedReal { size: 1 },
+        Block::RepeatedReal { size: 1 },
+        Block::RepeatedReal { size: 1 },
+        Block::Full { rows: 2, cols: 2 },
+    ])
+    .expect("blocks")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Warm-starting the D, G LMI from the (D, G) of a nearby matrix (as a sweep does from
+    /// the previous frequency) gives the cold bound to the bracket and solver tolerance, and
+    /// its scalings certify it.
+    #[test]
+    fn warm_dg_start_gives_the_cold_mixed_bound(seed in any::<u64>(), eps in 0.0f64..0.05) {
+        let s = mixed_structure();
+        let mut g = rng(seed);
+        let m0 = cmat(&mut g, 5, 5);
+        let dm = cmat(&mut g, 5, 5);
+        let m1 = Mat::from_fn(5, 5, |i, j| m0[(i, j)] + dm[(i, j)] * eps);
+        let prev = upper_bound_lmi(m0.as_ref(), &s, &LmiOptions::default()).unwrap();
+        let cold = upper_bound_lmi(m1.as_ref(), &s, &LmiOptions::default()).unwrap();
+        let warm_opts = LmiOptions {
+            warm_start: Some(prev.d.clone()),
+            warm_start_g: prev.g.clone(),
+            ..LmiOptions::default()
+        };
+        let warm = upper_bound_lmi(m1.as_ref(), &s, &warm_opts).unwrap();
+        let rel = (warm.bound - cold.bound) / cold.bound;
+        prop_assert!(rel.abs() < 1e-5, "warm {} vs cold {} (rel {rel:e})", warm.bound, cold.bound);
+        let cert = dscale::certify(m1.as_ref(), &warm.d, warm.g.as_ref()).unwrap();
+        prop_assert!(cert <= warm.bound * (1.0 + 1e-12), "certificate {cert} above {}", warm.bound);
+        prop_assert!(warm.lower_bracket <= warm.bound);
+        // The warm pair's own certificate on m1 bounds the result from above.
+        let start = dscale::certify(m1.as_ref(), &prev.d, prev.g.as_ref()).unwrap();
+        prop_assert!(warm.bound <= start * (1.0 + 1e-9), "{} above the warm start's {start}", warm.bound);
+    }
+}
+
+#[test]
+fn warm_start_g_of_another_structure_is_an_error() {
+    let s = mixed_structure();
+    let m = cmat(&mut rng(7), 5, 5);
+    let other = BlockStructure::new(vec![
+        Block::RepeatedReal { size: 1 },
+        Block::Full { rows: 1, cols: 1 },
+        Block::RepeatedReal { size: 1 },
+        Block::Full { rows: 2, cols: 2 },
+    ])
+    .expect("blocks");
+    let d = Scalings::identity(&s);
+    // A G on a complex block (block 1 of `s` is real, of `other` full).
+    let g = dscale::GScalings::zero(&other);
+    let o =
+        LmiOptions { warm_start: Some(d.clone()), warm_start_g: Some(g), ..LmiOptions::default() };
+    assert!(matches!(
+        upper_bound_lmi(m.as_ref(), &s, &o),
+        Err(dscale::DscaleError::ScalingMismatch { index: 1, need: 1, rows: 0, .. })
+    ));
+    // Too few blocks.
+    let short = BlockStructure::new(vec![Block::RepeatedReal { size: 1 }]).expect("blocks");
+    let o = LmiOptions {
+        warm_start: Some(d),
+        warm_start_g: Some(dscale::GScalings::zero(&short)),
+        ..LmiOptions::default()
+    };
+    assert!(matches!(
+        upper_bound_lmi(m.as_ref(), &s, &o),
+        Err(dscale::DscaleError::ScalingCount { got: 1, need: 4 })
+    ));
+}

@@ -2,7 +2,11 @@
 //! Postlethwaite §8.12.4, the plant of `tests/distillation_musyn.rs`) to JSON files, for
 //! studying the D-scale fit (dkit issue #8).
 //!
-//! `cargo run --release -p synth --example dk_fit_data -- OUT_DIR [ITERATIONS]`
+//! `cargo run --release -p synth --example dk_fit_data -- OUT_DIR [ITERATIONS] [--band=δ | --centred=δ] [--last]`
+//!
+//! `--band=δ` / `--centred=δ` run D-K with the band D-step ([`DFitMethod::Band`],
+//! [`DFitMethod::BandCentred`]); `--last` writes only `iter{ITERATIONS}.json` (its `peaks`
+//! are the whole trajectory).
 //!
 //! For each k in 1..=ITERATIONS (default 4) it runs `musyn` with `max_iter = k`, sweeps μ of
 //! the k-th controller's closed loop on the same grid as `musyn`, and writes
@@ -17,7 +21,7 @@ use faer::Mat;
 use mu::{Refinement, SweepOptions, mussv_system};
 use statespace::Ss;
 use statespace::freq::{freqresp, logspace};
-use synth::musyn::{MusynOptions, MusynProblem, OmegaGrid, musyn};
+use synth::musyn::{DFitMethod, MusynOptions, MusynProblem, OmegaGrid, musyn};
 
 /// The distillation plant of `tests/distillation_musyn.rs` (the book's `sysic`).
 fn distillation_plant() -> Result<Ss, Box<dyn std::error::Error>> {
@@ -52,15 +56,25 @@ fn distillation_plant() -> Result<Ss, Box<dyn std::error::Error>> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
+    let all: Vec<String> = std::env::args().collect();
+    let flag = |name: &str| all.iter().find_map(|a| a.strip_prefix(name).map(str::to_owned));
+    let d_fit = match (flag("--band="), flag("--centred=")) {
+        (Some(v), _) => DFitMethod::Band { slack: v.parse()? },
+        (None, Some(v)) => DFitMethod::BandCentred { slack: v.parse()? },
+        (None, None) => DFitMethod::Optimal,
+    };
+    let only_last = all.iter().any(|a| a == "--last");
+    let args: Vec<&String> = all.iter().filter(|a| !a.starts_with("--")).collect();
     let out = args.get(1).ok_or("usage: dk_fit_data OUT_DIR [ITERATIONS]")?;
     let iterations: usize = args.get(2).map_or(Ok(4), |s| s.parse())?;
     std::fs::create_dir_all(out)?;
     let p = distillation_plant()?;
     let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]])?;
     let omega = logspace(-3.0, 3.0, 61);
-    for k in 1..=iterations {
+    let first = if only_last { iterations } else { 1 };
+    for k in first..=iterations {
         let opts = MusynOptions {
+            d_fit,
             max_iter: k,
             omega: OmegaGrid::Given(omega.clone()),
             tol: 1e-6,

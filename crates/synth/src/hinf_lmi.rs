@@ -1101,6 +1101,30 @@ impl FiLmi<'_> {
         self.k2_off() + self.p.m2() * self.p.m1()
     }
 
+    /// The two SDPs of the full-information LMI (the γ-minimisation and, at a fixed γ, the
+    /// most strictly feasible point), set up and solved: `gamma = None` is `min γ` with
+    /// `γ ≥ 0`; `Some(γ)` is `max t` with `−γ ≤ t ≤ γ`. Returns the SDP (for
+    /// [`SdpBuilder::min_slack`]) and its solution.
+    fn solve(&self, gamma: Option<f64>, bound: f64) -> Result<(SdpBuilder, SdpSolution)> {
+        let last = self.last();
+        let mut sdp = SdpBuilder::new(last + 1);
+        self.build(&mut sdp, gamma, bound);
+        let mut qv = vec![0.0; last + 1];
+        match gamma {
+            None => {
+                sdp.add_nonnegative(&[(last, 1.0)], 0.0);
+                qv[last] = 1.0;
+            }
+            Some(g) => {
+                sdp.add_nonnegative(&[(last, -1.0)], g);
+                sdp.add_nonnegative(&[(last, 1.0)], g);
+                qv[last] = -1.0;
+            }
+        }
+        let res = solve(&sdp, &qv)?;
+        Ok((sdp, res))
+    }
+
     /// Adds, on `(x, z, w)`,
     /// `−[[AR + RAᵀ + B2W + WᵀB2ᵀ, RC1ᵀ + WᵀD12ᵀ, B1 + B2K2], [·, −γI, D11 + D12K2],
     /// [·, ·, −γI]] − tI ⪰ 0`, `R − tI ⪰ 0` and `R ⪯ bound·I`. `gamma`: `Some(γ)` fixes it
@@ -1267,12 +1291,7 @@ fn exact_case_method(
             let fi = FiLmi { p: &cur };
             let last = fi.last();
             let bound = bound_of(&cur);
-            let mut sdp = SdpBuilder::new(last + 1);
-            fi.build(&mut sdp, None, bound);
-            sdp.add_nonnegative(&[(last, 1.0)], 0.0);
-            let mut qv = vec![0.0; last + 1];
-            qv[last] = 1.0;
-            let res = solve(&sdp, &qv)?;
+            let (sdp, res) = fi.solve(None, bound)?;
             let g = res.z.get(last).copied().filter(|g| g.is_finite() && *g >= 0.0);
             let verified_point =
                 g.is_some_and(|g| sdp.min_slack(&res.z) > -tol::LMI_SOLVER_SLACK * (1.0 + g));
@@ -1321,13 +1340,7 @@ fn exact_case_method(
     };
     let ((controller, closed_loop, r), gamma) = backoff.run(gamma, &mut history, |gamma| {
         // Most strictly feasible point at γ: max t, −γ ≤ t ≤ γ.
-        let mut sdp = SdpBuilder::new(last + 1);
-        fi.build(&mut sdp, Some(gamma), bound);
-        sdp.add_nonnegative(&[(last, -1.0)], gamma);
-        sdp.add_nonnegative(&[(last, 1.0)], gamma);
-        let mut qv = vec![0.0; last + 1];
-        qv[last] = -1.0;
-        let res = solve(&sdp, &qv)?;
+        let (_, res) = fi.solve(Some(gamma), bound)?;
         let finite = res.z.len() == last + 1 && res.z.iter().all(|v| v.is_finite());
         if !finite {
             return Ok(Err(Infeasibility::Lmi {

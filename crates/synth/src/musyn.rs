@@ -32,7 +32,11 @@
 //!    with each other by up to twice the fit error; normalising by one of them fits their
 //!    ratio almost exactly). The performance block is preferred as the reference (its
 //!    D = 1, the usual normalisation; [`tol::MUSYN_REFERENCE_PREFERENCE`]). The fits are
-//!    absorbed into the plant for the next K-step.
+//!    absorbed into the plant for the next K-step. [`MusynOptions::d_fit`] can instead fit
+//!    any scalings inside their sensitivity bands (σ̄(D M D⁻¹) ≤ μ(ω)(1 + δ) for the current
+//!    closed loop M, [`DFitMethod::Band`]); measured on the distillation column, that lowers
+//!    the current controller's scaled peak but slows the D-K descent, so it is not the
+//!    default (dkit issue #8).
 //!
 //! The controller with the lowest peak μ is kept (D-K is not monotone). Late iterations
 //! are sensitive to the D data (a small change in them moves the trajectory), so a step
@@ -85,14 +89,14 @@ use rayon::prelude::*;
 use reduce::HankelOptions;
 use reduce::controller::{ControllerMethod, reduce_controller};
 use statespace::Ss;
-use statespace::freq::frequency_grid;
+use statespace::freq::{freqresp, frequency_grid};
 use statespace::interconnect::{append, lft_lower, series};
 
 use crate::error::{Result, SynthError};
 use crate::hinf::{HinfOptions, HinfProblem, hinfsyn};
 use crate::musyn_mixed::{
-    GData, GFitRecord, GStep, blend_g, certified_mu, check_mixed_structure, fit_g_step,
-    mixed_scaled_plant, recentre,
+    GData, GFitRecord, GStep, GStepInputs, beta_search, blend_g, certified_mu,
+    check_mixed_structure, fit_g_step, mixed_scaled_plant, recentre,
 };
 use crate::tol;
 
@@ -198,6 +202,63 @@ impl std::fmt::Display for IterationRecord {
     }
 }
 
+/// What the D-step of [`musyn`] fits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DFitMethod {
+    /// The frequency-wise optimal scalings of the μ sweep, in the log-Chebyshev sense
+    /// ([`dscale::fit_scalings`]), each block tried as the reference (see [`musyn`]).
+    Optimal,
+    /// Any scalings within their sensitivity bands: at each frequency a box of scalings
+    /// around the optimal ones on which `σ̄(D M D⁻¹) ≤ μ(ω)·(1 + slack)`, M the closed loop
+    /// of the sweep ([`dscale::scaling_bands`], [`dscale::fit_scalings_band`]), the
+    /// performance block (the last) as the reference. Used for structures of scalar
+    /// scalings (full blocks, scalar blocks of size 1) in complex D-K on undamped D-steps;
+    /// [`DFitMethod::Optimal`] otherwise.
+    ///
+    /// Measured (dkit issue #8): the band fit lowers the scaled peak of the *current*
+    /// controller (distillation, first D-step: 1.2 % above the sweep's peak at δ = 0.2 %
+    /// against 4.1 % for the optimal-D fit), but the next K-steps gain less: after ten
+    /// iterations the distillation column (the book's realization, `synth`'s `dk_fit_data`
+    /// example) ends at 1.0048 (δ = 0.1 %) and 1.0117 (0.2 %) against 0.9999 with
+    /// [`DFitMethod::Optimal`] (`dsl-examples/distillation.mu`: 1.0034, 1.0110, 1.0191 at
+    /// δ = 0.5 %, against 1.0006 then; 0.9990 since the recursive Riccati kernels moved the
+    /// K-steps at rounding level, a measure of how thin the last iterations' gains are); the
+    /// robot joint improves slightly (0.9496 against 0.9509). In late iterations the bands are narrow
+    /// (half-widths ≈ 2δ: σ̄(D M D⁻¹) has a kink at the optimal D in every direction), so
+    /// there is little freedom to gain, and a fit that uses it sits at the bands' edges.
+    Band {
+        /// δ of the target (`0.0` → [`tol::MUSYN_BAND_SLACK`]).
+        slack: f64,
+    },
+    /// As [`DFitMethod::Band`], but each scaling fitted as close to the optimal one as the
+    /// bands' widths allow (the log-Chebyshev fit weighted by the band half-widths,
+    /// [`dscale::fit_scalings_band_centred`]; the sensitivity weighting of μ-Tools'
+    /// `musynfit`) instead of anywhere inside them. Measured: worse still on the
+    /// distillation column (1.0338 after ten iterations at δ = 0.2 %, the book's
+    /// realization; iteration 2 reaches 1.0594 against 1.0262: the first D-step's bands are
+    /// wide and an order-4 fit already lies inside them).
+    BandCentred {
+        /// δ of the target (`0.0` → [`tol::MUSYN_BAND_SLACK`]).
+        slack: f64,
+    },
+}
+
+impl Default for DFitMethod {
+    /// [`DFitMethod::Optimal`]: on the distillation column (dkit issue #8) both band fits
+    /// made the D-K trajectory worse at every δ tried (see [`DFitMethod::Band`]).
+    fn default() -> DFitMethod {
+        DFitMethod::Optimal
+    }
+}
+
+/// The closed loop's data a band D-step needs: M(jω) on the grid, the μ bound there and δ.
+struct BandData<'a> {
+    m: &'a [Mat<faer::c64>],
+    mu: &'a [f64],
+    slack: f64,
+    centred: bool,
+}
+
 /// Options of [`musyn`] (MATLAB `musynOptions` defaults).
 #[derive(Clone)]
 pub struct MusynOptions<'a> {
@@ -206,8 +267,12 @@ pub struct MusynOptions<'a> {
     /// Order of each D-scale fit: automatic ≤ 5 (default) or fixed.
     pub fit_order: FitOrder,
     /// Acceptable fit error for the automatic order (default [`tol::MUSYN_FIT_ACCEPT`],
-    /// 0.5 %; `0.0` → dscale's general default, 5 %).
+    /// 0.5 %; `0.0` → dscale's general default, 5 %). Not used by [`DFitMethod::Band`] fits
+    /// (their acceptance is lying inside the bands).
     pub fit_accept_log_error: f64,
+    /// What the D-step fits: the frequency-wise optimal scalings, or any scalings within
+    /// their sensitivity bands.
+    pub d_fit: DFitMethod,
     /// Frequency grid of the μ-steps.
     pub omega: OmegaGrid,
     /// Stop when the best peak μ improves by less than this fraction over
@@ -219,6 +284,12 @@ pub struct MusynOptions<'a> {
     /// sweeps then use the LMI mixed bound, several times slower). `false`: real blocks are
     /// treated as complex. Without real blocks both are the same iteration.
     pub mixed_mu: bool,
+    /// Mixed μ only: the K-step searches the smallest β for which the scaled plant P̃(β)
+    /// (G and H refitted at each trial β) admits `‖F_l(P̃(β), K)‖∞ ≤ 1`, Young's β
+    /// iteration ([`crate::musyn_mixed`]'s `beta_search`; trials in
+    /// [`GFitRecord::beta_trials`]). `false` (default): P̃ at β = the sweep's peak, γ
+    /// minimised. The reported μ is the recomputed mixed bound either way.
+    pub mixed_beta_search: bool,
     /// Seed of the random restarts of the μ lower bound.
     pub seed: u64,
     /// Reduce the final controller to this order (Hankel-norm approximation).
@@ -239,10 +310,12 @@ impl std::fmt::Debug for MusynOptions<'_> {
             .field("max_iter", &self.max_iter)
             .field("fit_order", &self.fit_order)
             .field("fit_accept_log_error", &self.fit_accept_log_error)
+            .field("d_fit", &self.d_fit)
             .field("omega", &self.omega)
             .field("tol", &self.tol)
             .field("target_mu", &self.target_mu)
             .field("mixed_mu", &self.mixed_mu)
+            .field("mixed_beta_search", &self.mixed_beta_search)
             .field("seed", &self.seed)
             .field("reduce_to", &self.reduce_to)
             .field("reduce_margin", &self.reduce_margin)
@@ -258,10 +331,12 @@ impl Default for MusynOptions<'_> {
             max_iter: tol::MUSYN_MAX_ITER,
             fit_order: FitOrder::default(),
             fit_accept_log_error: tol::MUSYN_FIT_ACCEPT,
+            d_fit: DFitMethod::default(),
             omega: OmegaGrid::Auto,
             tol: tol::MUSYN_TOL,
             target_mu: None,
             mixed_mu: false,
+            mixed_beta_search: false,
             seed: 0,
             reduce_to: None,
             reduce_margin: tol::MUSYN_REDUCE_MARGIN,
@@ -417,8 +492,18 @@ fn fit_d_step(
     d: &[Scalings],
     s: &BlockStructure,
     fit_opts: &FitOptions,
+    band: Option<&BandData<'_>>,
 ) -> Result<DFit> {
     let nblocks = s.blocks().len();
+    if let (Some(b), Some(last)) = (band, nblocks.checked_sub(1)) {
+        let target: Vec<f64> = b.mu.iter().map(|m| m * (1.0 + b.slack)).collect();
+        let bands = dscale::scaling_bands(b.m, d, &target, last)?;
+        return Ok(if b.centred {
+            dscale::fit_scalings_band_centred(omega, &bands, fit_opts)?
+        } else {
+            dscale::fit_scalings_band(omega, &bands, fit_opts)?
+        });
+    }
     let normalise = |reference: usize| -> Result<Vec<Scalings>> {
         let mut out = Vec::with_capacity(d.len());
         for x in d {
@@ -725,6 +810,13 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
     }
     let fit_opts =
         FitOptions { order: opts.fit_order, accept_log_error: opts.fit_accept_log_error };
+    // Band D-steps need scalar scalings (full blocks, scalar blocks of size 1).
+    let scalar_d = p.structure.blocks().iter().all(|b| match b {
+        dscale::Block::Full { .. } => true,
+        dscale::Block::RepeatedReal { size } | dscale::Block::RepeatedComplex { size } => {
+            *size == 1
+        }
+    });
 
     let mut timing = MusynTiming::default();
     let mut history: Vec<IterationRecord> = Vec::new();
@@ -814,7 +906,7 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
                         Some(used) if from_used => blend(Some(&b.data), used, alpha, p.structure)?,
                         _ => blend(b.data_used.as_deref(), &b.data, alpha, p.structure)?,
                     };
-                    let fit = fit_d_step(&omega, &data, p.structure, &fit_opts)?;
+                    let fit = fit_d_step(&omega, &data, p.structure, &fit_opts, None)?;
                     // The G data blended the same way; β of the best iteration.
                     let gd = match (&g_dat, &b.g_data) {
                         (Some(used), Some(_)) if from_used && d_data.is_some() => {
@@ -927,7 +1019,29 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
             _ => sweep_d.clone(),
         };
         let new_d = if !last || improved {
-            Some(fit_d_step(&sweep.omega, &data, p.structure, &fit_opts)?)
+            // Band fits need the closed loop the data are optimal for: not after a blend.
+            let band_slack = match opts.d_fit {
+                // `last || !worse`: the data were not blended (see `data`).
+                DFitMethod::Band { slack } | DFitMethod::BandCentred { slack }
+                    if !mixed && (last || !worse) && scalar_d =>
+                {
+                    Some(if slack > 0.0 { slack } else { tol::MUSYN_BAND_SLACK })
+                }
+                _ => None,
+            };
+            let centred = matches!(opts.d_fit, DFitMethod::BandCentred { .. });
+            let m = match band_slack {
+                Some(_) => {
+                    let cl = lft_lower(p.plant, &controller, p.nmeas, p.ncon)?;
+                    Some(freqresp(&cl, &sweep.omega)?.values)
+                }
+                None => None,
+            };
+            let band = match (&m, band_slack) {
+                (Some(m), Some(slack)) => Some(BandData { m, mu: &sweep.upper, slack, centred }),
+                _ => None,
+            };
+            Some(fit_d_step(&sweep.omega, &data, p.structure, &fit_opts, band.as_ref())?)
         } else {
             None
         };
@@ -945,7 +1059,22 @@ pub fn musyn(p: &MusynProblem<'_>, opts: &MusynOptions<'_>) -> Result<MusynSolut
                     Some(b) if worse && !last => (&b.curve, b.mu_peak, &b.controller),
                     _ => (&sweep.upper, mu_peak, &controller),
                 };
-                Some(fit_g_step(p, &sweep.omega, &data, gd, curve, beta, Some(nd), k, &fit_opts)?)
+                let step =
+                    fit_g_step(p, &sweep.omega, &data, gd, curve, beta, Some(nd), k, &fit_opts)?;
+                Some(if opts.mixed_beta_search {
+                    let inputs = GStepInputs {
+                        omega: &sweep.omega,
+                        d_data: &data,
+                        data: gd,
+                        mu: curve,
+                        d: Some(nd),
+                        controller: k,
+                        fit_opts: &fit_opts,
+                    };
+                    beta_search(p, &inputs, step, &opts.hinf)?
+                } else {
+                    step
+                })
             }
             _ => None,
         };

@@ -32,6 +32,13 @@
 //! certifies, up to the fits' errors, `μ ≤ β·√(γ² + max(0, γ² − 1)·max Γ̂²)` (≤ βγ for γ ≤ 1):
 //! from the σ̄ form with `γ²(I + Γ̂²)` on the right (`certified_mu`).
 //!
+//! **β in the K-step** (`MusynOptions::mixed_beta_search`, off by default): Young's
+//! K-step seeks the smallest β for which P̃(β) admits `‖F_l(P̃(β), K)‖∞ ≤ 1`. Γ = G̃/β
+//! enters H and F, so P̃ depends on β beyond the factor 1/β and each trial β refits G and H
+//! (D and the data G̃ are β-free); `beta_search` brackets that β from the sweep's peak and
+//! the β each trial's γ implies (`certified_mu`), see its documentation. Without it, β is
+//! the sweep's peak and `hinfsyn` minimises γ (the certified μ is then ≈ βγ).
+//!
 //! The data Γ(ω) come from the D-step's mixed μ sweep (LMI upper bound per frequency) at the
 //! β of that sweep's peak; they are fitted with weights `(1 + Γ²)^(−1/2)·(μ(ω)/β)^p`
 //! ([`tol::MUSYN_MIXED_WEIGHT_POWER`]): the first factor makes the weighted error the
@@ -95,6 +102,9 @@ pub struct GFitRecord {
     pub recentred_points: usize,
     /// Seconds spent in the G and H fits and the check.
     pub seconds: f64,
+    /// The trials of the K-step's β search (`beta_search`, with
+    /// `MusynOptions::mixed_beta_search`), in order; empty without it.
+    pub beta_trials: Vec<BetaTrial>,
 }
 
 /// The G scalings fitted for the next K-step.
@@ -577,6 +587,7 @@ pub(crate) fn fit_g_step(
         scaled_norm_frequency: f64::NAN,
         recentred_points: data.recentred,
         seconds: 0.0,
+        beta_trials: Vec::new(),
     };
     let mut step = GStep { fit, h, record: record.clone() };
     // The check: the scaled plant's closed loop with the controller of the data.
@@ -657,6 +668,167 @@ pub(crate) fn mixed_scaled_plant(p: &MusynProblem<'_>, d: Option<&DFit>, g: &GSt
         scaled
     };
     let out = series(&h_ext, &with_t)?;
+    Ok(out)
+}
+
+/// One trial of the β search of the mixed K-step (`beta_search`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BetaTrial {
+    /// The trial β (the G and H fits, and the 1/β on the D-scaled channels, are at this β).
+    pub beta: f64,
+    /// γ of the γ-minimising `hinfsyn` on P̃(β) (`∞` when the fit or the synthesis failed).
+    pub gamma: f64,
+    /// `γ ≤ 1`: the scaled plant at this β admits `‖F_l(P̃(β), K)‖∞ ≤ 1`.
+    pub feasible: bool,
+    /// `β·γ`: the β at which γ would be 1 if P̃(β) depended on β only through the factor
+    /// 1/β on the D-scaled channels (the next trial's guess; ≤ the μ bound γ certifies,
+    /// `certified_mu`, when γ ≤ 1 and the H fits are exact).
+    pub implied_beta: f64,
+}
+
+/// The fit inputs of a G-step, kept to refit at another β.
+pub(crate) struct GStepInputs<'a> {
+    pub(crate) omega: &'a [f64],
+    pub(crate) d_data: &'a [Scalings],
+    pub(crate) data: &'a GData,
+    pub(crate) mu: &'a [f64],
+    pub(crate) d: Option<&'a DFit>,
+    pub(crate) controller: &'a Ss,
+    pub(crate) fit_opts: &'a FitOptions,
+}
+
+/// The β iteration of Young's (D, G)-K K-step: the smallest β for which the scaled plant
+/// P̃(β) admits `‖F_l(P̃(β), K)‖∞ ≤ 1`, searched from the G-step `first` (at β₀, the
+/// sweep's peak) and returned as the G-step at that β, its trials in
+/// [`GFitRecord::beta_trials`].
+///
+/// P̃ depends on β not only through the factor 1/β on the D-scaled channels: Γ = G̃/β enters
+/// the filters H = (I + Γ²)^(−1/2) and F (jΓ̂ = F − F~), so every trial refits G and H at its
+/// β ([`fit_g_step`]; D and the G data G̃ = g/d² are β-free) and runs one γ-minimising
+/// `hinfsyn`; γ ≤ 1 decides feasibility.
+///
+/// # Method
+/// A safeguarded secant-type search on the bracket `[β_lo, β_hi]` (largest infeasible,
+/// smallest feasible trial): the next trial is the β the last trial's γ implies, β·γ (exact
+/// if P̃ depended on β only through the factor 1/β, so that γ ∝ 1/β), kept
+/// [`tol::MUSYN_MIXED_BETA_SAFEGUARD`] of the bracket inside it, else the geometric midpoint.
+/// Stops when `β_hi − β_lo ≤` [`tol::MUSYN_MIXED_BETA_REL_TOL`]`·β_hi`, when the implied β
+/// is within that tolerance of `β_hi` (no lower β is predicted), or after
+/// [`tol::MUSYN_MIXED_BETA_MAX_TRIALS`] trials. The search only goes down from the peak: if
+/// β₀ itself is infeasible (γ > 1) the G-step at β₀ is returned unchanged (the K-step then
+/// minimises γ > 1 there, as without the search; measured: searching upwards gave worse
+/// controllers).
+///
+/// # Errors
+/// Those of `hinfsyn` and [`fit_g_step`] are not errors here: a trial whose fit or
+/// synthesis fails counts as infeasible (γ = ∞). None is returned; the signature keeps
+/// [`Result`] for the plant interconnections.
+pub(crate) fn beta_search(
+    p: &MusynProblem<'_>,
+    inputs: &GStepInputs<'_>,
+    first: GStep,
+    hinf_opts: &crate::hinf::HinfOptions,
+) -> Result<GStep> {
+    let rtol = tol::MUSYN_MIXED_BETA_REL_TOL;
+    let trial = |g: &GStep| -> Result<BetaTrial> {
+        let beta = g.record.beta;
+        let plant = mixed_scaled_plant(p, inputs.d, g)?;
+        let problem = crate::hinf::HinfProblem { plant: &plant, nmeas: p.nmeas, ncon: p.ncon };
+        let gamma = crate::hinf::hinfsyn(&problem, hinf_opts).map_or(f64::INFINITY, |h| h.gamma);
+        let implied = if gamma.is_finite() { beta * gamma } else { f64::NAN };
+        Ok(BetaTrial { beta, gamma, feasible: gamma <= 1.0, implied_beta: implied })
+    };
+    let refit = |beta: f64| -> Option<GStep> {
+        fit_g_step(
+            p,
+            inputs.omega,
+            inputs.d_data,
+            inputs.data,
+            inputs.mu,
+            beta,
+            inputs.d,
+            inputs.controller,
+            inputs.fit_opts,
+        )
+        .ok()
+    };
+    let mut trials: Vec<BetaTrial> = Vec::new();
+    // The smallest feasible trial's G-step, the largest infeasible β, and the infeasible
+    // trial of lowest implied β (the fallback).
+    let mut hi: Option<GStep> = None;
+    let mut lo: Option<f64> = None;
+    let mut fallback: Option<(f64, GStep)> = None;
+    let mut beta = first.record.beta;
+    let mut current = Some(first);
+    loop {
+        let t = match &current {
+            Some(g) => trial(g)?,
+            None => {
+                BetaTrial { beta, gamma: f64::INFINITY, feasible: false, implied_beta: f64::NAN }
+            }
+        };
+        trials.push(t.clone());
+        match current.take() {
+            Some(g) if t.feasible => {
+                if hi.as_ref().is_none_or(|h| g.record.beta < h.record.beta) {
+                    hi = Some(g);
+                }
+            }
+            other => {
+                lo = Some(lo.map_or(t.beta, |l| l.max(t.beta)));
+                if let Some(g) = other
+                    && fallback.as_ref().is_none_or(|(b, _)| t.implied_beta < *b)
+                {
+                    fallback = Some((t.implied_beta, g));
+                }
+            }
+        }
+        if trials.len() > tol::MUSYN_MIXED_BETA_MAX_TRIALS {
+            break;
+        }
+        let guess = t.implied_beta;
+        let next = match (lo, hi.as_ref().map(|h| h.record.beta)) {
+            (Some(l), Some(h)) => {
+                // Converged, or an inverted bracket (the fits make feasibility
+                // non-monotone in β): stop either way.
+                if h - l <= rtol * h {
+                    break;
+                }
+                let w = h - l;
+                let inner = l + tol::MUSYN_MIXED_BETA_SAFEGUARD * w
+                    ..=h - tol::MUSYN_MIXED_BETA_SAFEGUARD * w;
+                if inner.contains(&guess) { guess } else { (l * h).sqrt() }
+            }
+            // Only feasible trials: the implied β is below them (γ ≤ 1); stop when it
+            // predicts no gain beyond the tolerance.
+            (None, Some(h)) if guess.is_finite() && guess < h * (1.0 - rtol) => guess,
+            (None, Some(_)) => break,
+            // The sweep's peak itself is infeasible (γ > 1 there: the fits lose more than
+            // the K-step gains): no search upwards. A larger β shrinks Γ = G̃/β and loosens
+            // the problem the K-step solves; on the spring–mass–damper that gave a worse
+            // controller (mixed μ 0.63 against 0.54 at the peak with γ = 1.38), so the
+            // G-step at the peak is kept and the K-step minimises γ > 1 there.
+            (Some(_), None) | (None, None) => break,
+        };
+        if !(next.is_finite() && next > 0.0) {
+            break;
+        }
+        beta = next;
+        current = refit(next);
+    }
+    let chosen = match (hi, fallback) {
+        (Some(h), _) => h,
+        (None, Some((_, f))) => f,
+        // Unreachable in practice: the first trial is either feasible or the fallback.
+        (None, None) => {
+            return Err(SynthError::InvalidArgument {
+                what: "beta search",
+                detail: "no G-step survived the search".into(),
+            });
+        }
+    };
+    let mut out = chosen;
+    out.record.beta_trials = trials;
     Ok(out)
 }
 
@@ -765,6 +937,96 @@ mod plant_tests {
         .unwrap()
     }
 
+    /// The β search on a small mixed plant: the returned G-step's β was found feasible
+    /// (`hinfsyn` γ ≤ 1 on P̃(β), re-checked here), it is the smallest feasible trial, and
+    /// either a trial within the relative tolerance below it was infeasible, or the search
+    /// stopped by its documented rule (the implied β predicts no gain, or the trial budget).
+    #[test]
+    fn beta_search_returns_the_smallest_feasible_beta_within_the_tolerance() {
+        let p = plant();
+        let s = BlockStructure::from_matlab(&[[-1, 0], [1, 1]]).unwrap();
+        let prob = MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 };
+        let hopts = HinfOptions { rel_tol: tol::MUSYN_GAMMA_REL_TOL, ..HinfOptions::default() };
+        let k = hinfsyn(&HinfProblem { plant: &p, nmeas: 1, ncon: 1 }, &hopts).unwrap().controller;
+        let omega = logspace(-2.0, 2.0, 21);
+        let cl = lft_lower(&p, &k, 1, 1).unwrap();
+        let sopts = mu::SweepOptions {
+            upper: mu::UpperChoice::Lmi,
+            refinement: mu::Refinement::Off,
+            ..mu::SweepOptions::default()
+        };
+        let sweep = mu::mussv_system(&cl, &s, Some(&omega), &sopts).unwrap();
+        let (d_data, gd) = recentre(&prob, &k, &sweep).unwrap();
+        // D normalised on the performance block, as the D-step does.
+        let d_norm: Vec<Scalings> = d_data
+            .iter()
+            .map(|d| {
+                let c = d.blocks()[1][(0, 0)].norm();
+                let b: Vec<Mat<c64>> = d.blocks().iter().map(|x| x * (1.0 / c)).collect();
+                Scalings::from_blocks(&s, b).unwrap()
+            })
+            .collect();
+        let fit_opts = FitOptions::default();
+        let dfit = dscale::fit_scalings(&omega, &d_norm, Some(&sweep.upper), &fit_opts).unwrap();
+        let beta0 = sweep.peak_upper;
+        let first = fit_g_step(
+            &prob,
+            &omega,
+            &d_norm,
+            &gd,
+            &sweep.upper,
+            beta0,
+            Some(&dfit),
+            &k,
+            &fit_opts,
+        )
+        .unwrap();
+        let inputs = GStepInputs {
+            omega: &omega,
+            d_data: &d_norm,
+            data: &gd,
+            mu: &sweep.upper,
+            d: Some(&dfit),
+            controller: &k,
+            fit_opts: &fit_opts,
+        };
+        let out = beta_search(&prob, &inputs, first, &hopts).unwrap();
+        let trials = &out.record.beta_trials;
+        assert!(!trials.is_empty() && trials.len() <= tol::MUSYN_MIXED_BETA_MAX_TRIALS + 1);
+        assert_eq!(trials[0].beta, beta0);
+        let beta = out.record.beta;
+        let chosen = trials.iter().find(|t| t.beta == beta).expect("the chosen β is a trial");
+        if trials.iter().any(|t| t.feasible) {
+            // Feasible, re-checked on the returned step's scaled plant.
+            assert!(chosen.feasible, "{trials:?}");
+            let plant = mixed_scaled_plant(&prob, Some(&dfit), &out).unwrap();
+            let g = hinfsyn(&HinfProblem { plant: &plant, nmeas: 1, ncon: 1 }, &hopts).unwrap();
+            assert!(g.gamma <= 1.0, "γ = {} at β = {beta}", g.gamma);
+            // The smallest feasible trial.
+            assert!(trials.iter().filter(|t| t.feasible).all(|t| t.beta >= beta));
+            // Stopping rule: bracketed to the tolerance, or no lower β predicted, or the
+            // budget spent.
+            let rtol = tol::MUSYN_MIXED_BETA_REL_TOL;
+            let bracketed = trials
+                .iter()
+                .any(|t| !t.feasible && t.beta < beta && t.beta >= beta * (1.0 - rtol));
+            let last = trials.last().unwrap();
+            let predicted_no_gain = last.feasible
+                && (last.implied_beta.is_nan() || last.implied_beta >= beta * (1.0 - rtol));
+            let budget = trials.len() == tol::MUSYN_MIXED_BETA_MAX_TRIALS + 1;
+            assert!(bracketed || predicted_no_gain || budget, "{trials:?}");
+            // Every infeasible trial below β is infeasible at a β < β (bracket consistent).
+            assert!(trials.iter().all(|t| t.feasible || t.beta != beta));
+        } else {
+            assert!(trials.iter().all(|t| !t.feasible));
+        }
+        // The implied β of the first trial is what γ certifies.
+        let t0 = &trials[0];
+        if t0.gamma.is_finite() {
+            assert!(t0.implied_beta > 0.0);
+        }
+    }
+
     #[test]
     fn scaled_plant_closed_loop_is_the_sigma_form_with_the_fitted_scalings() {
         let p = plant();
@@ -802,6 +1064,7 @@ mod plant_tests {
             scaled_norm_frequency: 0.0,
             recentred_points: 0,
             seconds: 0.0,
+            beta_trials: Vec::new(),
         };
         let step = GStep { fit, h: vec![h.clone()], record };
         let scaled = mixed_scaled_plant(&prob, None, &step).unwrap();

@@ -138,6 +138,12 @@ pub const LMI_MARGIN_FRACTION: f64 = 0.5;
 /// it only rejects `γ` within about `HAMILTONIAN_AXIS²` (relative) of an axis crossing.
 pub const HAMILTONIAN_AXIS: f64 = 1e-7;
 
+/// δ of `musyn`'s band D-step ([`crate::musyn::DFitMethod::Band`]): the fitted scalings may
+/// let the scaled loop of the current controller reach `μ(ω)·(1 + δ)` at each frequency.
+/// The K-step then starts from a scaled peak at most δ above the sweep's, so δ must be
+/// below the per-iteration gain of late D-K iterations (0.1–0.3 %).
+pub const MUSYN_BAND_SLACK: f64 = 2e-3;
+
 /// Default acceptance of `musyn`'s automatic D-fit order (log-magnitude error, nepers):
 /// late D-K iterations gain only a few tenths of a per cent of peak μ each, and a D-scale
 /// error e^δ can raise the bound by up to that factor, so fits must be at least this
@@ -346,3 +352,20 @@ pub const MUSYN_MIXED_PROJECTION_SLACK: f64 = 0.5;
 /// Bisection steps of a projection on the segment data → fit (2⁻²⁰ in the segment's
 /// parameter).
 pub const MUSYN_MIXED_PROJECTION_STEPS: usize = 20;
+
+/// Relative width at which the mixed K-step's β search (`MusynOptions::mixed_beta_search`,
+/// `musyn_mixed::beta_search`) stops: `β_hi − β_lo ≤ MUSYN_MIXED_BETA_REL_TOL·β_hi`, β_hi
+/// the smallest β found feasible (K-step γ ≤ 1 on P̃(β)), β_lo the largest found infeasible.
+/// 1 %: the D and G fits' own errors are of that order, so a finer β changes the controller
+/// but not the reported (recomputed) μ systematically.
+pub const MUSYN_MIXED_BETA_REL_TOL: f64 = 1e-2;
+
+/// Most trial βs of the mixed K-step's β search besides the sweep's peak (each one G and H
+/// refit plus one γ-minimising `hinfsyn`): the implied-β steps usually bracket the root in
+/// two, the rest are safeguarded interpolation steps.
+pub const MUSYN_MIXED_BETA_MAX_TRIALS: usize = 4;
+
+/// Safeguard of the β search's implied-β step: a trial is kept at least this fraction of the
+/// bracket away from its ends (else the bracket is bisected geometrically), so the bracket
+/// shrinks by at least this factor per trial.
+pub const MUSYN_MIXED_BETA_SAFEGUARD: f64 = 0.1;

@@ -22,7 +22,7 @@ use faer::Mat;
 use statespace::Ss;
 use statespace::analysis::{is_stable, zeros};
 use statespace::freq::logspace;
-use synth::musyn::{MusynOptions, MusynProblem, OmegaGrid, musyn};
+use synth::musyn::{DFitMethod, MusynOptions, MusynProblem, OmegaGrid, musyn};
 
 /// The book's interconnection, with states `[x_G (2); x_I (2); x_P (2)]`:
 /// G = G0/(75s+1): ẋ_G = −x_G/75 + (u + u_Δ)/75, G·(u+u_Δ) = G0 x_G;
@@ -143,5 +143,41 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
     for r in &sol.history {
         let s = r.timing;
         assert!((s.k_step + s.mu_sweep + s.fitting - r.seconds).abs() <= 1e-6 + 1e-6 * r.seconds);
+    }
+}
+
+/// The band D-step ([`DFitMethod::Band`], dkit issue #8) on the same problem: its first
+/// three iterations stay within 2 % of the published values, each K-step's γ stays close to
+/// its μ (the band fits behave off the grid), and every fitted D is stable and minimum
+/// phase with the reference (performance) block constant. Measured (δ = 0.2 %, release
+/// build): 1.1793, 1.0300, 1.0231, …, 1.0117 after ten iterations; it is not the default,
+/// because ten iterations end higher than with the optimal-D fit (0.9999; see
+/// `DFitMethod::Band`).
+#[test]
+fn distillation_band_d_step_follows_the_published_start() {
+    let p = distillation_plant();
+    let blk = BlockStructure::from_matlab(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+    let opts = MusynOptions {
+        max_iter: 3,
+        omega: OmegaGrid::Given(logspace(-3.0, 3.0, 61)),
+        tol: 1e-6,
+        d_fit: DFitMethod::Band { slack: 0.0 },
+        ..MusynOptions::default()
+    };
+    let sol =
+        musyn(&MusynProblem { plant: &p, structure: &blk, nmeas: 2, ncon: 2 }, &opts).unwrap();
+    let peaks: Vec<f64> = sol.history.iter().map(|r| r.mu_peak).collect();
+    assert_eq!(peaks.len(), 3);
+    for (k, (&ours, &theirs)) in peaks.iter().zip(&[1.1798, 1.0275, 1.0207]).enumerate() {
+        assert!((ours - theirs).abs() / theirs <= 0.02, "iteration {}: {ours}", k + 1);
+    }
+    for r in &sol.history[1..] {
+        assert!(r.gamma <= 1.1 * r.mu_peak, "{r}");
+        let d = r.d_fit.as_ref().expect("band scalings");
+        assert_eq!(d.orders()[2], 0);
+        for e in d.per_block.iter().flat_map(|b| &b.entries) {
+            assert!(e.poles.iter().chain(&e.zeros).all(|z| z.re < 0.0));
+            assert!(e.max_weighted_error.is_finite() && e.max_weighted_error >= 0.0);
+        }
     }
 }

@@ -157,3 +157,180 @@ proptest::proptest! {
         }
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(4))]
+
+    /// With the K-step's β search: the best mixed peak is still never above the first
+    /// iteration's; every G-step's chosen β is its smallest feasible trial (if any trial was
+    /// feasible) and the search keeps to its trial budget.
+    #[test]
+    fn beta_search_keeps_the_peak_at_or_below_the_first_iteration(seed in 0u64..10_000) {
+        let p = random_plant(seed);
+        let s = BlockStructure::from_matlab(&[[-1, 0], [1, 1]]).unwrap();
+        let prob = MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 };
+        let opts = MusynOptions {
+            max_iter: 3,
+            mixed_mu: true,
+            mixed_beta_search: true,
+            omega: OmegaGrid::Given(logspace(-1.0, 1.0, 9)),
+            ..MusynOptions::default()
+        };
+        let sol = musyn(&prob, &opts).unwrap();
+        proptest::prop_assert!(sol.mu_peak <= sol.history[0].mu_peak);
+        for r in &sol.history {
+            if let Some(g) = &r.g_fit {
+                // (Empty after a failed K-step: the restart's G-step keeps β at the peak.)
+                let t = &g.beta_trials;
+                proptest::prop_assert!(t.len() <= synth::tol::MUSYN_MIXED_BETA_MAX_TRIALS + 1);
+                if let Some(min_feasible) =
+                    t.iter().filter(|t| t.feasible).map(|t| t.beta).reduce(f64::min)
+                {
+                    proptest::prop_assert_eq!(g.beta, min_feasible);
+                }
+            }
+        }
+    }
+}
+
+/// Timing breakdown of the mixed sweep of the first (D, G)-K controller of the
+/// spring–mass–damper (issue #8 profile; `cargo test --release -p synth --test musyn_mixed
+/// -- --ignored --nocapture profile`): per point the D, G LMI bound warm-started from the
+/// previous point, the power-iteration lower bound, and the whole sweep.
+#[test]
+#[ignore = "profile, prints timings"]
+#[allow(clippy::print_stderr)]
+fn profile_mixed_sweep_of_the_first_controller() {
+    use std::time::Instant;
+    let p = msd(0.1, 0.1, 0.05);
+    let k = synth::hinfsyn(
+        &synth::HinfProblem { plant: &p, nmeas: 1, ncon: 1 },
+        &synth::HinfOptions::default(),
+    )
+    .unwrap()
+    .controller;
+    let cl = lft_lower(&p, &k, 1, 1).unwrap();
+    let s = structure();
+    let omega = logspace(-2.0, 2.0, 41);
+    let r = statespace::freq::freqresp(&cl, &omega).unwrap();
+    let t = Instant::now();
+    let (mut prev, mut solves) = (None::<dscale::UpperBound>, 0);
+    for m in &r.values {
+        let o = dscale::LmiOptions {
+            warm_start: prev.as_ref().map(|p| p.d.clone()),
+            warm_start_g: prev.as_ref().and_then(|p| p.g.clone()),
+            ..dscale::LmiOptions::default()
+        };
+        let u = dscale::upper_bound_lmi(m.as_ref(), &s, &o).unwrap();
+        solves += u.iterations;
+        eprintln!(
+            "  {} solves, {:?}, bound {:.9}, rel bracket {:.1e}, max |G|/d² {:.1e}",
+            u.iterations,
+            u.status,
+            u.bound,
+            (u.bound - u.lower_bracket) / u.bound,
+            u.g.as_ref().map_or(0.0, |g| g
+                .blocks()
+                .iter()
+                .zip(u.d.blocks())
+                .filter_map(|(g, d)| g
+                    .as_ref()
+                    .map(|g| g[(0, 0)].re.abs() / d[(0, 0)].norm().powi(2)))
+                .fold(0.0, f64::max))
+        );
+        prev = Some(u);
+    }
+    // Bound against the SDP budget at the points whose optimum looks unbounded.
+    for (i, m) in r.values.iter().enumerate().skip(16).step_by(3).take(6) {
+        let full = dscale::upper_bound_lmi(m.as_ref(), &s, &dscale::LmiOptions::default()).unwrap();
+        let line: Vec<String> = [8usize, 10, 12, 15, 20, 25, 30]
+            .iter()
+            .map(|&n| {
+                let o = dscale::LmiOptions { max_solves: n, ..dscale::LmiOptions::default() };
+                let u = dscale::upper_bound_lmi(m.as_ref(), &s, &o).unwrap();
+                format!(
+                    "{n}: {:.1e}/{:.1e}",
+                    u.bound / full.bound - 1.0,
+                    (u.bound - u.lower_bracket) / u.bound
+                )
+            })
+            .collect();
+        eprintln!("  point {i} ({} solves): {}", full.iterations, line.join("  "));
+    }
+    eprintln!("LMI warm D, G: {:.1} ms, {solves} solves", t.elapsed().as_secs_f64() * 1e3);
+    let t = Instant::now();
+    let (mut prev, mut solves) = (None::<dscale::UpperBound>, 0);
+    for m in &r.values {
+        let o = dscale::LmiOptions {
+            warm_start: prev.as_ref().map(|p| p.d.clone()),
+            ..dscale::LmiOptions::default()
+        };
+        let u = dscale::upper_bound_lmi(m.as_ref(), &s, &o).unwrap();
+        solves += u.iterations;
+        prev = Some(u);
+    }
+    eprintln!("LMI warm D: {:.1} ms, {solves} solves", t.elapsed().as_secs_f64() * 1e3);
+    let sw = SweepOptions::default();
+    let t = Instant::now();
+    let mut prev: Option<mu::LowerBound> = None;
+    for m in &r.values {
+        let o = mu::LowerOptions {
+            warm_start: prev.as_ref().map(|p| p.vectors.clone()),
+            restarts: 0,
+            ..sw.lower.clone()
+        };
+        prev = Some(mu::lower_bound_power(m.as_ref(), &s, &o).unwrap());
+    }
+    eprintln!("lower warm, no restarts: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
+    let t = Instant::now();
+    for m in &r.values {
+        let _ = mu::lower_bound_power(m.as_ref(), &s, &sw.lower).unwrap();
+    }
+    eprintln!(
+        "lower cold with {} restarts: {:.1} ms",
+        sw.lower.restarts,
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    let t = Instant::now();
+    let peak = mixed_peak(&p, &k, &omega);
+    eprintln!("sweep: {:.1} ms, peak {peak}", t.elapsed().as_secs_f64() * 1e3);
+}
+
+/// The K-step's β search against β fixed at the sweep's peak on the spring–mass–damper
+/// (`mixed_msd.mu`'s design: 4 iterations, 41 points), same process, both final mixed μ
+/// and times printed (`cargo test --release -p synth --test musyn_mixed -- --ignored
+/// --nocapture beta_search`).
+#[test]
+#[ignore = "measurement, prints μ and times"]
+#[allow(clippy::print_stderr)]
+fn beta_search_against_fixed_beta_on_the_spring_mass_damper() {
+    let p = msd(0.1, 0.1, 0.05);
+    let omega = logspace(-2.0, 2.0, 41);
+    let s = structure();
+    let prob = MusynProblem { plant: &p, structure: &s, nmeas: 1, ncon: 1 };
+    for search in [false, true] {
+        let opts = MusynOptions {
+            max_iter: 4,
+            mixed_mu: true,
+            mixed_beta_search: search,
+            omega: OmegaGrid::Given(omega.clone()),
+            ..MusynOptions::default()
+        };
+        let t = std::time::Instant::now();
+        let sol = musyn(&prob, &opts).unwrap();
+        let secs = t.elapsed().as_secs_f64();
+        let peaks: Vec<String> = sol.history.iter().map(|r| format!("{:.4}", r.mu_peak)).collect();
+        eprintln!("β search {search}: μ {:.6} in {secs:.2} s, peaks {peaks:?}", sol.mu_peak);
+        for r in &sol.history {
+            if let Some(g) = &r.g_fit {
+                let tr: Vec<String> = g
+                    .beta_trials
+                    .iter()
+                    .map(|t| format!("{:.4}→γ {:.4}", t.beta, t.gamma))
+                    .collect();
+                eprintln!("  it {}: β {:.4} trials {tr:?}", r.iteration, g.beta);
+            }
+        }
+        assert!(sol.mu_peak <= sol.history[0].mu_peak);
+    }
+}

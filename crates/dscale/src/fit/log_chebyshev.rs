@@ -24,6 +24,11 @@
 //! `xⁱ/Σ_l x^l`, whose entries lie in [0, 1] at every x ≥ 0 (and tend to the leading
 //! coefficient at x = ∞).
 //!
+//! A weighted fit gives each sample side its own weight w of the level, ratio bounds
+//! `λ^{w}` in place of λ (so `ℓ e^{−w_l t} ≤ N/M ≤ u e^{w_u t}`); for a fixed level the rows
+//! stay linear, so the bisection is unchanged and each feasible LP's solution still has a
+//! level below the trial one.
+//!
 //! Besides the samples (`ℓ_k = u_k = y_k`), the constraint points include x = 0, x = ∞
 //! (the leading coefficients) and a grid extending [`tol::FIT_RANGE_DECADES`] beyond the
 //! data, with `[ℓ, u] = [min y/σ, σ·max y]` (σ = [`tol::FIT_RANGE_SLACK`]): |D|² stays
@@ -50,13 +55,17 @@ use crate::tol;
 use faer::c64;
 use statespace::Poly;
 
-/// A constraint point of the LP: where, and the band `[lo, hi]` of admissible |D|² there.
+/// A constraint point of the LP: where, the band `[lo, hi]` of admissible |D|² there, and
+/// the weights of the level on each side: at level t the ratio may lie in
+/// `[lo·e^{−wl·t}, hi·e^{wu·t}]` (weights 1 for a plain fit and for the range points).
 #[derive(Debug, Clone, Copy)]
 struct Point {
     /// Scaled x = (ω/ω_c)²; `f64::INFINITY` for the leading coefficients.
     x: f64,
     lo: f64,
     hi: f64,
+    wl: f64,
+    wu: f64,
 }
 
 /// The normalised data of one fit: scaled sample points and the extra range points.
@@ -120,14 +129,31 @@ impl Problem {
     /// The scaled problem from `x_k = (ω_k/ω_c)²`, normalised `y_k = (d_k/g)²` and the
     /// band factors `slack_k ≥ 1`: the ratio at sample k counts as exact anywhere in
     /// `[y_k/slack_k, y_k·slack_k]` (all 1 for a plain fit).
+    #[cfg(test)]
     pub(crate) fn new(x: &[f64], y: &[f64], slack: &[f64]) -> Problem {
+        Problem::new_weighted(x, y, slack, None)
+    }
+
+    /// As [`Problem::new`], with per-sample weights `(wl, wu)` of the level below and above
+    /// the band (> 0): the level of a solution is `max_k max(ln(r_k/hi_k)/wu_k,
+    /// ln(lo_k/r_k)/wl_k, 0)`, so that a sample with a small weight must be fitted closely.
+    pub(crate) fn new_weighted(
+        x: &[f64],
+        y: &[f64],
+        slack: &[f64],
+        weights: Option<(&[f64], &[f64])>,
+    ) -> Problem {
         let lo = y.iter().copied().fold(f64::INFINITY, f64::min) / tol::FIT_RANGE_SLACK;
         let hi = y.iter().copied().fold(0.0_f64, f64::max) * tol::FIT_RANGE_SLACK;
         let mut points: Vec<Point> = x
             .iter()
             .zip(y)
             .zip(slack)
-            .map(|((&x, &y), &s)| Point { x, lo: y / s, hi: y * s })
+            .enumerate()
+            .map(|(k, ((&x, &y), &s))| {
+                let (wl, wu) = weights.map_or((1.0, 1.0), |(l, u)| (l[k], u[k]));
+                Point { x, lo: y / s, hi: y * s, wl, wu }
+            })
             .collect();
         let samples = points.len();
         let xmin = x.iter().copied().fold(f64::INFINITY, f64::min);
@@ -179,7 +205,7 @@ impl Problem {
         } else {
             self.y_range
         };
-        Point { x, lo, hi }
+        Point { x, lo, hi, wl: 1.0, wu: 1.0 }
     }
 
     /// The error of (N, M) on the samples and the excess over the band on the range points,
@@ -194,7 +220,7 @@ impl Problem {
                 return None;
             }
             let ratio = n / m;
-            let e = (ratio / p.hi).ln().max((p.lo / ratio).ln()).max(0.0);
+            let e = ((ratio / p.hi).ln() / p.wu).max((p.lo / ratio).ln() / p.wl).max(0.0);
             level = level.max(e);
         }
         Some(level)
@@ -234,7 +260,8 @@ impl Problem {
             .collect()
     }
 
-    /// One Dinkelbach LP of the generalized fractional program at ratio bound λ = e^level,
+    /// One Dinkelbach LP of the generalized fractional program at level t, ratio bound
+    /// λ = e^{w·t} per point and side (w the point's level weight, 1 unless weighted),
     /// with the previous solution's values as weights (Crouzeix, Ferland & Schaible 1986):
     /// $$\min s\ \text{s.t.}\ \frac{N_j/u_j - \lambda M_j}{M^0_j} \le s,\
     ///   \frac{\ell_j M_j - \lambda N_j}{N^0_j} \le s,\ M_j \ge 0,\
@@ -243,7 +270,7 @@ impl Problem {
     /// `Some((num, den, s))` (unscaled coefficients), or `None` if clarabel failed.
     fn dinkelbach_lp(
         &self,
-        lambda: f64,
+        t: f64,
         w: &[(f64, f64)],
         r: usize,
         scale: &[f64],
@@ -255,6 +282,7 @@ impl Problem {
         let mut row: Vec<(usize, f64)> = Vec::with_capacity(nv);
         for (j, (p, &(n0, m0))) in self.points.iter().zip(w).enumerate() {
             let phi = basis(p.x, r);
+            let (lambda_u, lambda_l) = ((p.wu * t).exp(), (p.wl * t).exp());
             if j < self.samples {
                 for (acc, v) in norm_row.iter_mut().zip(&phi) {
                     *acc += v / m0;
@@ -264,14 +292,14 @@ impl Problem {
             row.clear();
             for i in 0..=r {
                 row.push((i, -phi[i] * scale[i] / (p.hi * m0)));
-                row.push((r + 1 + i, lambda * phi[i] * scale[r + 1 + i] / m0));
+                row.push((r + 1 + i, lambda_u * phi[i] * scale[r + 1 + i] / m0));
             }
             row.push((si, 1.0));
             lp.add_nonnegative(&row, 0.0);
             // s − (ℓM − λN)/N⁰ ≥ 0
             row.clear();
             for i in 0..=r {
-                row.push((i, lambda * phi[i] * scale[i] / n0));
+                row.push((i, lambda_l * phi[i] * scale[i] / n0));
                 row.push((r + 1 + i, -p.lo * phi[i] * scale[r + 1 + i] / n0));
             }
             row.push((si, 1.0));
@@ -307,13 +335,14 @@ impl Problem {
 
     /// The value of the Dinkelbach LP's objective at `(num, den)` (the start, feasible for
     /// the LP): the optimum can only be lower, so a solver answer above it is a failed solve.
-    fn lp_value_at(&self, lambda: f64, w: &[(f64, f64)], num: &[f64], den: &[f64]) -> f64 {
+    fn lp_value_at(&self, t: f64, w: &[(f64, f64)], num: &[f64], den: &[f64]) -> f64 {
         let r = num.len() - 1;
         let mut s = f64::NEG_INFINITY;
         for (p, &(n0, m0)) in self.points.iter().zip(w) {
             let phi = basis(p.x, r);
             let (n, m) = (dot(&phi, num), dot(&phi, den));
-            s = s.max((n / p.hi - lambda * m) / m0).max((p.lo * m - lambda * n) / n0);
+            let (lambda_u, lambda_l) = ((p.wu * t).exp(), (p.wl * t).exp());
+            s = s.max((n / p.hi - lambda_u * m) / m0).max((p.lo * m - lambda_l * n) / n0);
         }
         s
     }
@@ -358,9 +387,8 @@ impl Problem {
             let w = self.weights(&num0, &den0);
             let scale = coefficient_scale(&num0, &den0);
             solves += 1;
-            let lambda = t.exp();
-            let sol = self.dinkelbach_lp(lambda, &w, r, &scale)?;
-            let s_start = self.lp_value_at(lambda, &w, &num0, &den0);
+            let sol = self.dinkelbach_lp(t, &w, r, &scale)?;
+            let s_start = self.lp_value_at(t, &w, &num0, &den0);
             let Some((num, den, s)) = sol else {
                 // A solver failure proves nothing: stop at the certified solution.
                 break;
