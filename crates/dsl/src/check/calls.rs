@@ -398,6 +398,41 @@ impl Checker {
             let span = v.arg.value.span;
             self.err(span, format!("`seed` must be a non-negative integer, found {k}"));
         }
+        if let Some(v) = get("d_fit")
+            && let ExprKind::Str(text) = &v.arg.value.kind
+            && !D_FIT_METHODS.contains(&text.as_str())
+        {
+            self.diags.push(
+                Diagnostic::error(
+                    v.arg.value.span,
+                    format!("`d_fit` must be one of {}, found \"{text}\"", quoted(D_FIT_METHODS)),
+                )
+                .with_hint("`\"optimal\"` (default) fits the frequency-wise optimal D scalings; `\"band\"` any scalings within their sensitivity bands"),
+            );
+        }
+        if let Some(v) = get("d_fit_slack")
+            && let Some(k) = v.konst
+            && !(k > 0.0 && k < 1.0)
+        {
+            let span = v.arg.value.span;
+            self.err(
+                span,
+                format!("`d_fit_slack` is a relative excess of μ and must be in (0, 1), found {k}"),
+            );
+        }
+    }
+}
+
+/// The values of `musyn`'s `d_fit` option (`synth::DFitMethod`).
+pub(crate) const D_FIT_METHODS: &[&str] = &["optimal", "band", "band_centred"];
+
+/// `"a"`, `"b"` or `"c"`.
+fn quoted(words: &[&str]) -> String {
+    let q: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+    match q.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
     }
 }
 
@@ -633,6 +668,21 @@ mod tests {
         assert_eq!(
             diags(&format!("{pre}{ic}design K = musyn(P, 1, 1, mixed: 1)\n")),
             vec!["`musyn` argument `mixed` must be `true` or `false`, found a scalar"]
+        );
+        clean(&format!(
+            "{pre}{ic}design K = musyn(P, 1, 1, d_fit: \"band\", d_fit_slack: 0.002, mixed: true, beta_search: true)\n"
+        ));
+        assert_eq!(
+            diags(&format!("{pre}{ic}design K = musyn(P, 1, 1, d_fit: \"exact\")\n")),
+            vec![
+                "`d_fit` must be one of \"optimal\", \"band\" or \"band_centred\", found \"exact\""
+            ]
+        );
+        assert_eq!(
+            diags(&format!(
+                "{pre}{ic}design K = musyn(P, 1, 1, d_fit: \"band\", d_fit_slack: 2)\n"
+            )),
+            vec!["`d_fit_slack` is a relative excess of μ and must be in (0, 1), found 2"]
         );
     }
 }

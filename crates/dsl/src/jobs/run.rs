@@ -348,6 +348,23 @@ fn musyn(a: &CallArgs) -> Result<JobOutput, Failure> {
     if let Some(v) = a.named("mixed") {
         opts.mixed_mu = matches!(v.value, Value::Bool(true));
     }
+    if let Some(v) = a.named("beta_search") {
+        opts.mixed_beta_search = matches!(v.value, Value::Bool(true));
+    }
+    let slack = a.opt("d_fit_slack", positive)?.unwrap_or(0.0);
+    if let Some(v) = a.named("d_fit") {
+        opts.d_fit = match &v.value {
+            Value::Str(s) if s == "optimal" => synth::musyn::DFitMethod::Optimal,
+            Value::Str(s) if s == "band" => synth::musyn::DFitMethod::Band { slack },
+            Value::Str(s) if s == "band_centred" => synth::musyn::DFitMethod::BandCentred { slack },
+            _ => {
+                return Err(Failure::new(
+                    v.span,
+                    "`d_fit` must be \"optimal\", \"band\" or \"band_centred\"".to_owned(),
+                ));
+            }
+        };
+    }
     if let Some(seed) = a.opt("seed", Value::as_f64)? {
         if seed.fract() != 0.0 || !(0.0..=2f64.powi(53)).contains(&seed) {
             return Err(Failure::new(
