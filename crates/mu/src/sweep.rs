@@ -30,7 +30,7 @@
 //!   refined points are added to the result, so the reported peak is never below the grid's.
 
 use crate::error::MuError;
-use crate::lower_power_iteration::{LowerOptions, lower_bound_power};
+use crate::lower_power_iteration::LowerOptions;
 use crate::mussv::{MuBounds, MussvOptions, UpperChoice, mussv};
 use crate::tol;
 use dscale::{BlockStructure, FastOptions, GScalings, LmiOptions, Scalings};
@@ -69,8 +69,7 @@ pub struct SweepOptions {
     pub upper: UpperChoice,
     /// Fast upper bound options (their `warm_start` is ignored: the sweep manages it).
     pub fast: FastOptions,
-    /// LMI options for [`UpperChoice::Lmi`] (`warm_start` and `warm_start_g` ignored: each
-    /// point starts from the previous point's D, G).
+    /// LMI options for [`UpperChoice::Lmi`] (`warm_start` ignored).
     pub lmi: LmiOptions,
     /// Lower bound options: `restarts` and `seed` are used for cold points; `warm_start` and
     /// `target` are managed by the sweep.
@@ -273,34 +272,20 @@ impl Context<'_> {
         let mut mo = MussvOptions {
             upper: self.opts.upper,
             fast: FastOptions { warm_start: None, ..self.opts.fast.clone() },
-            lmi: LmiOptions { warm_start: None, warm_start_g: None, ..self.opts.lmi.clone() },
+            lmi: LmiOptions { warm_start: None, ..self.opts.lmi.clone() },
             lower: cold_lower.clone(),
             gap_target: self.gap_target(),
         };
         let Some(prev) = prev else { return mussv(m.as_ref(), self.s, &mo) };
         mo.fast.warm_start = Some(prev.d.clone());
         mo.lmi.warm_start = Some(prev.d.clone());
-        mo.lmi.warm_start_g = prev.g.clone();
         mo.lower = LowerOptions {
             restarts: 0,
             warm_start: Some(prev.lower_detail.vectors.clone()),
             ..cold_lower.clone()
         };
         let mut b = mussv(m.as_ref(), self.s, &mo)?;
-        if b.gap > tol::SWEEP_RESTART_GAP.max(self.gap_target())
-            && self.opts.upper == UpperChoice::Lmi
-        {
-            // The LMI bound is the optimum of a quasi-convex problem whatever its start (to
-            // its bracket tolerance): only the lower bound, which may sit on a local maximum,
-            // is restarted cold. (Mixed structures: the power iteration's real-μ lower bound
-            // is often far below, so nearly every point comes here; re-solving the LMI cold
-            // doubled the sweep's time.)
-            let lower_opts = LowerOptions { target: Some(b.upper), ..cold_lower };
-            let c = lower_bound_power(m.as_ref(), self.s, &lower_opts)?;
-            if c.bound > b.lower {
-                b = crate::mussv::combine(c, b.upper_detail.clone());
-            }
-        } else if b.gap > tol::SWEEP_RESTART_GAP.max(self.gap_target()) {
+        if b.gap > tol::SWEEP_RESTART_GAP.max(self.gap_target()) {
             // The warm start may sit on a local maximum: restart the lower bound cold (the
             // upper bound's descent is global for full blocks, so it is kept), and also the
             // upper bound cold in case its warm start slowed it.
@@ -538,62 +523,6 @@ mod tests {
                 lmi.bound
             );
             assert!(r.lower[k] <= r.upper[k]);
-        }
-    }
-
-    proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(6))]
-
-        /// Mixed sweeps (warm (D, G) from the previous point, the LMI not re-solved cold when
-        /// the gap is large): every point's upper bound is the cold per-point D, G LMI bound
-        /// within the bracket and solver tolerances (never above it by more than 1e-5, never
-        /// below its certified bracket), certified by the returned (D, G), and above the
-        /// lower bound.
-        #[test]
-        fn mixed_sweep_equals_the_cold_lmi_per_point(seed in 0u64..1_000_000) {
-            let mut g = testkit::strategies::rng(seed);
-            let a = testkit::strategies::random_stable(&mut g, 4);
-            let b = testkit::strategies::random_mat(&mut g, 4, 4);
-            let c = testkit::strategies::random_mat(&mut g, 4, 4);
-            let d = testkit::strategies::random_mat(&mut g, 4, 4);
-            let sys = Ss::new(a, b, c, d * 0.1).unwrap();
-            let s = BlockStructure::new(vec![
-                Block::RepeatedReal { size: 1 },
-                Block::RepeatedReal { size: 1 },
-                Block::Full { rows: 2, cols: 2 },
-            ])
-            .unwrap();
-            let omega = statespace::freq::logspace(-1.0, 1.0, 6);
-            let opts = SweepOptions {
-                upper: UpperChoice::Lmi,
-                refinement: Refinement::Off,
-                ..SweepOptions::default()
-            };
-            let r = mussv_system(&sys, &s, Some(&omega), &opts).unwrap();
-            let hr = HessenbergRealization::new(&sys).unwrap();
-            for k in 0..omega.len() {
-                let m = hr.evaluate(c64::new(0.0, omega[k])).unwrap();
-                let lmi = dscale::upper_bound_lmi(m.as_ref(), &s, &LmiOptions::default()).unwrap();
-                // Never above the cold bound beyond the tolerance, never below the cold
-                // bracket's lower end (a lower bound on the LMI optimum up to SDP noise).
-                proptest::prop_assert!(
-                    r.upper[k] <= lmi.bound * (1.0 + 1e-5),
-                    "ω = {}: sweep {} above the cold LMI {}",
-                    omega[k],
-                    r.upper[k],
-                    lmi.bound
-                );
-                proptest::prop_assert!(
-                    r.upper[k] >= lmi.lower_bracket * (1.0 - 1e-6),
-                    "ω = {}: sweep {} below the cold LMI's lower bracket {}",
-                    omega[k],
-                    r.upper[k],
-                    lmi.lower_bracket
-                );
-                let cert = dscale::certify(m.as_ref(), &r.d[k], r.g[k].as_ref()).unwrap();
-                proptest::prop_assert!(cert <= r.upper[k] * (1.0 + 1e-12) + 1e-15);
-                proptest::prop_assert!(r.lower[k] <= r.upper[k] * (1.0 + 1e-9));
-            }
         }
     }
 

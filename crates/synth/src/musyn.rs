@@ -287,8 +287,15 @@ pub struct MusynOptions<'a> {
     /// Mixed μ only: the K-step searches the smallest β for which the scaled plant P̃(β)
     /// (G and H refitted at each trial β) admits `‖F_l(P̃(β), K)‖∞ ≤ 1`, Young's β
     /// iteration ([`crate::musyn_mixed`]'s `beta_search`; trials in
-    /// [`GFitRecord::beta_trials`]). `false` (default): P̃ at β = the sweep's peak, γ
-    /// minimised. The reported μ is the recomputed mixed bound either way.
+    /// [`GFitRecord::beta_trials`]). `true` (default); `false`: P̃ at β = the sweep's peak,
+    /// γ minimised. The reported μ is the recomputed mixed bound either way.
+    ///
+    /// Measured (dkit issue #8, same build): `dsl-examples/robot/joint_mixed.mu` best mixed μ
+    /// 0.9243 with the search against 0.9247 without, its 4th-order reduction 0.926 against
+    /// 0.960, and a monotone history from iteration 4 on (without: 0.99, 1.33, 1.05, 0.93);
+    /// `dsl-examples/mixed_msd.mu` 0.4678 against 0.4967 (the complex design's mixed
+    /// robust-performance μ is 0.4848: only with the search does the mixed design beat it).
+    /// The search costs one G refit and one `hinfsyn` per trial (joint: 14 → 25 s).
     pub mixed_beta_search: bool,
     /// Seed of the random restarts of the μ lower bound.
     pub seed: u64,
@@ -336,7 +343,7 @@ impl Default for MusynOptions<'_> {
             tol: tol::MUSYN_TOL,
             target_mu: None,
             mixed_mu: false,
-            mixed_beta_search: false,
+            mixed_beta_search: true,
             seed: 0,
             reduce_to: None,
             reduce_margin: tol::MUSYN_REDUCE_MARGIN,

@@ -32,7 +32,7 @@
 //! certifies, up to the fits' errors, `μ ≤ β·√(γ² + max(0, γ² − 1)·max Γ̂²)` (≤ βγ for γ ≤ 1):
 //! from the σ̄ form with `γ²(I + Γ̂²)` on the right (`certified_mu`).
 //!
-//! **β in the K-step** (`MusynOptions::mixed_beta_search`, off by default): Young's
+//! **β in the K-step** (`MusynOptions::mixed_beta_search`, on by default): Young's
 //! K-step seeks the smallest β for which P̃(β) admits `‖F_l(P̃(β), K)‖∞ ≤ 1`. Γ = G̃/β
 //! enters H and F, so P̃ depends on β beyond the factor 1/β and each trial β refits G and H
 //! (D and the data G̃ are β-free); `beta_search` brackets that β from the sweep's peak and

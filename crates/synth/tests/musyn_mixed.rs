@@ -135,8 +135,8 @@ fn random_plant(seed: u64) -> Ss {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(8))]
 
-    /// The best mixed peak is never above the first iteration's, every reported μ is the
-    /// mixed bound of its loop, and every H fit is stable and minimum phase.
+    /// Without the β search: the best mixed peak is never above the first iteration's, every
+    /// reported μ is the mixed bound of its loop, and every H fit is stable and minimum phase.
     #[test]
     fn mixed_peak_never_exceeds_the_first_iteration(seed in 0u64..10_000) {
         let p = random_plant(seed);
@@ -145,6 +145,8 @@ proptest::proptest! {
         let opts = MusynOptions {
             max_iter: 3,
             mixed_mu: true,
+            // The K-step at the sweep's peak β (the β search has its own property below).
+            mixed_beta_search: false,
             omega: OmegaGrid::Given(logspace(-1.0, 1.0, 9)),
             ..MusynOptions::default()
         };
