@@ -69,7 +69,9 @@ pub struct SweepOptions {
     pub upper: UpperChoice,
     /// Fast upper bound options (their `warm_start` is ignored: the sweep manages it).
     pub fast: FastOptions,
-    /// LMI options for [`UpperChoice::Lmi`] (`warm_start` ignored).
+    /// LMI options for [`UpperChoice::Lmi`] (`warm_start` and `warm_start_g` ignored: the
+    /// sweep warm-starts D from the previous point and G cold: a warm G gave other optimal G
+    /// where the optimum is not unique, and worse mixed D-K designs, docs/paper-reproduction.md).
     pub lmi: LmiOptions,
     /// Lower bound options: `restarts` and `seed` are used for cold points; `warm_start` and
     /// `target` are managed by the sweep.
@@ -272,7 +274,7 @@ impl Context<'_> {
         let mut mo = MussvOptions {
             upper: self.opts.upper,
             fast: FastOptions { warm_start: None, ..self.opts.fast.clone() },
-            lmi: LmiOptions { warm_start: None, ..self.opts.lmi.clone() },
+            lmi: LmiOptions { warm_start: None, warm_start_g: None, ..self.opts.lmi.clone() },
             lower: cold_lower.clone(),
             gap_target: self.gap_target(),
         };
@@ -291,7 +293,7 @@ impl Context<'_> {
             // upper bound cold in case its warm start slowed it.
             let cold = MussvOptions {
                 fast: FastOptions { warm_start: None, ..self.opts.fast.clone() },
-                lmi: LmiOptions { warm_start: None, ..self.opts.lmi.clone() },
+                lmi: LmiOptions { warm_start: None, warm_start_g: None, ..self.opts.lmi.clone() },
                 lower: cold_lower,
                 upper: self.opts.upper,
                 gap_target: self.gap_target(),
