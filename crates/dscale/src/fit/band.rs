@@ -475,20 +475,21 @@ pub fn fit_scalings_band_centred(
     bands: &ScalingBands,
     opts: &FitOptions,
 ) -> Result<DFit, DscaleError> {
+    fit_each_block(bands, |i| {
+        fit_magnitude_band_centred(omega, &bands.centre[i], &bands.lower[i], &bands.upper[i], opts)
+    })
+}
+
+/// Fits every non-reference block of `bands` with `fit_block` (its index in, its fit out),
+/// the reference block with the constant 1, and assembles the [`DFit`].
+fn fit_each_block(
+    bands: &ScalingBands,
+    mut fit_block: impl FnMut(usize) -> Result<ScalarFit, DscaleError>,
+) -> Result<DFit, DscaleError> {
     let nb = bands.structure.blocks().len();
     let mut per_block = Vec::with_capacity(nb);
     for i in 0..nb {
-        let fit = if i == bands.reference {
-            unit_fit()
-        } else {
-            fit_magnitude_band_centred(
-                omega,
-                &bands.centre[i],
-                &bands.lower[i],
-                &bands.upper[i],
-                opts,
-            )?
-        };
+        let fit = if i == bands.reference { unit_fit() } else { fit_block(i)? };
         per_block.push(BlockFit { block: i, entries: vec![fit] });
     }
     assemble(&bands.structure, per_block)
@@ -528,23 +529,15 @@ pub fn fit_scalings_band(
     bands: &ScalingBands,
     opts: &FitOptions,
 ) -> Result<DFit, DscaleError> {
-    let nb = bands.structure.blocks().len();
-    let mut per_block = Vec::with_capacity(nb);
-    for i in 0..nb {
-        let fit = if i == bands.reference {
-            unit_fit()
-        } else {
-            let f = fit_magnitude_band(omega, &bands.lower[i], &bands.upper[i], opts)?;
-            let err = omega
-                .iter()
-                .zip(&bands.centre[i])
-                .map(|(w, c)| (f.magnitude(*w) / c).ln().abs())
-                .fold(0.0_f64, f64::max);
-            ScalarFit { max_log_error: err, ..f }
-        };
-        per_block.push(BlockFit { block: i, entries: vec![fit] });
-    }
-    assemble(&bands.structure, per_block)
+    fit_each_block(bands, |i| {
+        let f = fit_magnitude_band(omega, &bands.lower[i], &bands.upper[i], opts)?;
+        let err = omega
+            .iter()
+            .zip(&bands.centre[i])
+            .map(|(w, c)| (f.magnitude(*w) / c).ln().abs())
+            .fold(0.0_f64, f64::max);
+        Ok(ScalarFit { max_log_error: err, ..f })
+    })
 }
 
 #[cfg(test)]
