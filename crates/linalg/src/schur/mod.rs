@@ -162,14 +162,21 @@ pub enum QrKernel {
     Multishift,
 }
 
-/// Order from which [`QrKernel::Auto`] uses the multishift QR. Measured with
-/// `examples/schur_kernels.rs` (release, one thread, loaded 2-core machine): multishift /
-/// double-shift time (two runs) 1.6–1.9 at n = 100, 0.84–1.15 at 200, 0.43–0.96 at 300,
-/// 0.5–0.7 at 400, 0.33–0.66 at 800, on random and CARE Hamiltonian matrices. LAPACK switches at `NMIN = 75`
-/// with a more refined sweep; here the crossover is near 250. Inside the multishift driver,
-/// active blocks below [`multishift`](self)'s `NMIN = 75` still go to the double-shift
-/// kernel.
-pub const MULTISHIFT_CROSSOVER: usize = 250;
+/// Order from which [`QrKernel::Auto`] uses the multishift QR.
+///
+/// Session 5 (with the small active blocks of the multishift driver finished on a copy by
+/// matrix–matrix updates): on CARE Hamiltonians of the peer benchmark's shape
+/// (`riccati/examples/care_stages.rs`, release, one thread) the multishift kernel executes
+/// 1.18× the instructions of the double-shift kernel at order 100, 1.01 at 120, 0.85 at 150,
+/// 0.89 at 180 and 0.84 at 200 (`valgrind --tool=callgrind`, deterministic; the machine was
+/// too loaded for stable wall-clock medians), and the best-of-60 wall-clock times agree
+/// (1.06 at 120, 0.91 at 150, 0.94 at 180, 0.91 at 200); without Schur vectors
+/// ([`real_schur_eigenvalues`]) the ratio at 200 is 0.77. Earlier measurement
+/// (`examples/schur_kernels.rs`, loaded machine): 1.6–1.9 at n = 100, 0.84–1.15 at 200,
+/// 0.43–0.96 at 300, 0.5–0.7 at 400, 0.33–0.66 at 800. LAPACK switches at `NMIN = 75`.
+/// Inside the multishift driver, active blocks below [`multishift`](self)'s `NMIN = 75`
+/// are finished by the double-shift kernel.
+pub const MULTISHIFT_CROSSOVER: usize = 150;
 
 /// [`real_schur`] with a choice of QR iteration. All kernels are backward stable and return
 /// the same kind of form (standardised 2×2 blocks); the eigenvalue order on the diagonal
@@ -400,7 +407,7 @@ mod tests {
     #[test]
     fn eigenvalues_only_match_the_schur_form_bitwise() {
         let mut r = rng(9);
-        for n in [0usize, 1, 2, 3, 7, 60, 249, 250, 300] {
+        for n in [0usize, 1, 2, 3, 7, 60, 149, 150, 300] {
             let a = random_mat(&mut r, n, n);
             let s = real_schur(a.as_ref()).unwrap();
             assert_eq!(real_schur_eigenvalues(a.as_ref()).unwrap(), s.eigenvalues(), "n = {n}");

@@ -24,7 +24,10 @@
 //! Francis double-shift steps; every transformation is an orthogonal similarity, so the
 //! result is backward stable whatever the shifts. Active blocks smaller than
 //! [`MULTISHIFT_MIN`] are finished by the double-shift kernel (LAPACK's `NMIN = 75`; the
-//! crossover was measured with `examples/schur_timing.rs`). Not done (LAPACK does them):
+//! crossover was measured with `examples/schur_timing.rs`) on a copy of the block, whose
+//! orthogonal transformation then updates the rest of `H` and `Z` by matrix–matrix
+//! products (LAPACK `dlaqr0` finishes a small block the same way, through an AED window
+//! spanning it). Not done (LAPACK does them):
 //! vigilant deflation inside the sweep and the bulge-collapse check; AED and the
 //! exceptional shifts cover convergence, and a block that still does not converge is
 //! handed to the double-shift kernel.
@@ -125,7 +128,21 @@ pub(crate) fn multishift_qr(
         let kbot = end - 1;
         let ktop = split_point(h, kbot, ulp, smlnum);
         let nh = kbot + 1 - ktop;
-        if nh < nmin || its >= itmax {
+        if nh < nmin && its < itmax {
+            // A small active block is finished on a copy (LAPACK `dlaqr0` does the same
+            // through an AED window spanning the whole block): its Schur vectors then update
+            // the rows above, the columns right and `Z` by three matrix–matrix products,
+            // instead of every 3×3 reflector sweeping `n` columns and `Z`'s rows.
+            total += finish_block(h, z, ktop, end).map_err(|e| match e {
+                LinalgError::NoConvergence { iterations, .. } => {
+                    LinalgError::NoConvergence { what: WHAT, iterations: total + iterations }
+                }
+                other => other,
+            })?;
+            end = ktop;
+            continue;
+        }
+        if its >= itmax {
             total += francis_qr_window(h, z, ktop, end).map_err(|e| match e {
                 LinalgError::NoConvergence { iterations, .. } => {
                     LinalgError::NoConvergence { what: WHAT, iterations: total + iterations }
@@ -191,6 +208,29 @@ pub(crate) fn multishift_qr(
         }
     }
     Ok(total)
+}
+
+/// Reduces the decoupled diagonal block `ktop..end` of `h` to Schur form on a copy by the
+/// double-shift kernel, then applies its orthogonal `V` to the rest of `h` and to `z` by
+/// matrix–matrix products ([`apply_window_transform`]). Returns the number of QR sweeps.
+fn finish_block(
+    h: &mut Mat<f64>,
+    z: &mut Mat<f64>,
+    ktop: usize,
+    end: usize,
+) -> Result<usize, LinalgError> {
+    let len = end - ktop;
+    let mut t =
+        Mat::from_fn(len, len, |i, j| if i > j + 1 { 0.0 } else { h[(ktop + i, ktop + j)] });
+    let mut v = Mat::<f64>::identity(len, len);
+    let sweeps = super::francis::francis_qr(&mut t, &mut v)?;
+    for j in 0..len {
+        for i in 0..len {
+            h[(ktop + i, ktop + j)] = t[(i, j)];
+        }
+    }
+    apply_window_transform(h, z, ktop, end, v.as_ref());
+    Ok(sweeps)
 }
 
 /// Top row of the unreduced block ending at `kbot`: sets negligible subdiagonal entries
@@ -592,6 +632,30 @@ mod tests {
         assert_eq!(shift_count(400), 44);
         assert_eq!(shift_count(800), 64);
         assert!(shift_count(3) >= 2);
+    }
+
+    /// Small decoupled blocks in the middle of the matrix are finished on a copy
+    /// (`finish_block`): its transformation must reach the rows above, the columns right
+    /// and `Z`, or `A = ZTZᵀ` fails.
+    #[test]
+    fn small_blocks_finished_on_a_copy_update_the_whole_form() {
+        let mut r = rng(16);
+        let n = 150;
+        let a0 = random_mat(&mut r, n, n);
+        let (mut h, mut z) = hessenberg_with_q(a0.as_ref());
+        // Decouple into blocks 0..60, 60..110, 110..150 (all below MULTISHIFT_MIN); the
+        // matrix the form must reproduce is the decoupled one.
+        h[(60, 59)] = 0.0;
+        h[(110, 109)] = 0.0;
+        let a = &z * &h * z.transpose();
+        multishift_qr(&mut h, &mut z, MULTISHIFT_MIN).unwrap();
+        let s = RealSchur { t: h, z };
+        check_real_schur(a.as_ref(), &s, 1e-14);
+        assert_same_spectrum(
+            &s.eigenvalues(),
+            &francis_schur(&a).eigenvalues(),
+            1e-8 * a.norm_l2(),
+        );
     }
 
     /// The multishift driver on every block of order ≥ 4 (the public `Multishift` kernel),
