@@ -42,7 +42,7 @@
 //! `(λ, −λ)` and, for complex `μ`, in quadruples `(λ, −λ, λ̄, −λ̄)`; a real negative `μ`
 //! gives an exactly imaginary pair `±j√(−μ)`.
 
-use super::{MULTISHIFT_CROSSOVER, block_eigenvalues, blocks_of, francis, multishift};
+use super::{EIGENVALUES_MULTISHIFT_CROSSOVER, block_eigenvalues, blocks_of, francis, multishift};
 use crate::LinalgError;
 use crate::error::{check_finite, check_square};
 use crate::tol;
@@ -218,7 +218,7 @@ const WHAT: &str = "hamiltonian_eigenvalues";
 /// Van Loan (1984): form `W = H²`, reduce it by the symplectic orthogonal Paige–Van Loan
 /// reduction to `[[W₁₁, W₁₂], [0, W₁₁ᵀ]]` with `W₁₁` upper Hessenberg, compute the
 /// eigenvalues `μ` of `W₁₁` by the Francis double-shift QR algorithm (multishift from order
-/// [`MULTISHIFT_CROSSOVER`]), and return `±√μ`. See the module documentation.
+/// [`EIGENVALUES_MULTISHIFT_CROSSOVER`]), and return `±√μ`. See the module documentation.
 ///
 /// # Numerical aspects
 /// Eigenvalues with `|λ| ≈ ‖H‖` are as accurate as with the unstructured QR; small ones have
@@ -330,7 +330,7 @@ fn hessenberg_schur_values(mut t: Mat<f64>) -> Result<(Vec<c64>, Mat<f64>), Lina
     let n = t.nrows();
     // A Z with no rows: every update of the Schur vectors is empty.
     let mut z = Mat::<f64>::zeros(0, n);
-    if n < MULTISHIFT_CROSSOVER {
+    if n < EIGENVALUES_MULTISHIFT_CROSSOVER {
         francis::francis_qr(&mut t, &mut z)?;
     } else {
         multishift::multishift_qr(&mut t, &mut z, multishift::MULTISHIFT_MIN)?;

@@ -178,6 +178,18 @@ pub enum QrKernel {
 /// are finished by the double-shift kernel.
 pub const MULTISHIFT_CROSSOVER: usize = 150;
 
+/// Order from which the eigenvalue-only QR iterations ([`real_schur_eigenvalues`] and the
+/// Hamiltonian eigenvalue routines) use the multishift QR; below it, the double-shift kernel.
+///
+/// Higher than [`MULTISHIFT_CROSSOVER`] because of one measurement that contradicts the
+/// instruction counts quoted there: `statespace::hinfnorm` on the peer benchmark's
+/// n = 100 system (`bench/compare.py`, quiet machine, 2026-12-25) took 14.3 ms with the
+/// order-200 eigenvalue problems on the multishift kernel and 7.0 ms with them on the
+/// double-shift kernel (n = 200: 34.7 against 40.0 ms, orders 200–400; n = 50 unchanged).
+/// Which of its eigenvalue problems is slower on the multishift kernel was not found; 250
+/// is the crossover all eigenvalue-only callers had before session 5.
+pub const EIGENVALUES_MULTISHIFT_CROSSOVER: usize = 250;
+
 /// [`real_schur`] with a choice of QR iteration. All kernels are backward stable and return
 /// the same kind of form (standardised 2×2 blocks); the eigenvalue order on the diagonal
 /// may differ between kernels.
@@ -231,7 +243,7 @@ pub fn real_schur_eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<c64>, LinalgErro
     let mut t = hessenberg::hessenberg_only(a);
     // A Z with no rows: every update of the Schur vectors is empty.
     let mut z = Mat::<f64>::zeros(0, n);
-    if n < MULTISHIFT_CROSSOVER {
+    if n < EIGENVALUES_MULTISHIFT_CROSSOVER {
         francis::francis_qr(&mut t, &mut z)?;
     } else {
         multishift::multishift_qr(&mut t, &mut z, multishift::MULTISHIFT_MIN)?;
@@ -402,14 +414,20 @@ mod tests {
         a.eigenvalues().unwrap()
     }
 
-    /// `real_schur_eigenvalues` runs the same `T` computation without `Z`: bitwise equal
-    /// eigenvalues, on both sides of the multishift crossover.
+    /// `real_schur_eigenvalues` runs the same `T` computation without `Z` as the Schur form
+    /// by the same kernel: bitwise equal eigenvalues, on both sides of both crossovers.
     #[test]
     fn eigenvalues_only_match_the_schur_form_bitwise() {
         let mut r = rng(9);
-        for n in [0usize, 1, 2, 3, 7, 60, 149, 150, 300] {
+        for n in [0usize, 1, 2, 3, 7, 60, 149, 150, 249, 250, 300] {
             let a = random_mat(&mut r, n, n);
-            let s = real_schur(a.as_ref()).unwrap();
+            // From both crossovers on, `real_schur` runs the multishift kernel too.
+            let kernel = if n < EIGENVALUES_MULTISHIFT_CROSSOVER {
+                QrKernel::DoubleShift
+            } else {
+                QrKernel::Auto
+            };
+            let s = real_schur_with(a.as_ref(), kernel).unwrap();
             assert_eq!(real_schur_eigenvalues(a.as_ref()).unwrap(), s.eigenvalues(), "n = {n}");
         }
         assert!(real_schur_eigenvalues(Mat::<f64>::zeros(2, 3).as_ref()).is_err());
