@@ -97,12 +97,13 @@ fn distillation_dk_iteration_follows_the_published_trajectory() {
             lines.borrow()
         );
     }
-    // ≤ 1.00 within ten iterations (MATLAB ends near 0.9975). Measured: 1.1793, 1.0262,
-    // 1.0192, 1.0141, 1.0105, 1.0056, 1.0034, 1.0016, 1.0005, 0.9993 (the performance
-    // block as the D-step's reference; with a Δ block as reference, K-steps 6 and 8
-    // failed hinfsyn's assumption checks, and damped restarts got to 1.0053 only). An
-    // earlier μ upper bound gave 0.9994 at iteration 4. Never below the μ-optimal floor
-    // 0.974 (that would be a wrong μ bound).
+    // ≤ 1.00 within ten iterations (MATLAB ends near 0.9975). Measured 2026-12-25: 1.1793,
+    // 1.0262, 1.0192, 1.0141, 1.0105, 1.0071, 1.0040, 1.0022, 1.0011, 0.9999 (earlier builds:
+    // …, 1.0005, 0.9993; the margin is thin and moves with rounding-level changes of the
+    // K-step's Riccati solvers). The performance block is the D-step's reference: with a Δ
+    // block as reference, K-steps 6 and 8 failed hinfsyn's assumption checks, and damped
+    // restarts got to 1.0053 only. An earlier μ upper bound gave 0.9994 at iteration 4.
+    // Never below the μ-optimal floor 0.974 (that would be a wrong μ bound).
     assert!(sol.mu_peak <= 1.0, "best peak μ {} after {:?}", sol.mu_peak, lines.borrow());
     assert!(sol.history.len() <= 10);
     assert!(sol.mu_peak >= 0.974 * 0.995, "{}", sol.mu_peak);
