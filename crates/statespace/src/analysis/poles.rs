@@ -10,8 +10,9 @@
 //! [`stability_margin`], the PBH stabilizability tests, [`crate::norm::h2norm`],
 //! [`crate::norm::hinfnorm`] and the pole test of [`crate::freq`].
 //!
-//! Method: the eigenvalues of `A` by faer's real QR algorithm (Hessenberg reduction and
-//! Francis double-shift multishift QR; Golub & Van Loan, *Matrix Computations*, 4th ed., §7.5).
+//! Method: the eigenvalues of `A` by the real QR algorithm of `linalg::schur` (Hessenberg
+//! reduction, Francis double-shift QR, small-bulge multishift QR with aggressive early
+//! deflation for large orders; Golub & Van Loan, *Matrix Computations*, 4th ed., §7.5).
 //! The poles of a realization include its uncontrollable and unobservable modes.
 //!
 //! # Numerical aspects
@@ -31,12 +32,21 @@ use linalg::LinalgError;
 use linalg::stability::{self, Region};
 
 /// Eigenvalues of a real square matrix as `c64` (complex pairs adjacent, positive imaginary
-/// part first as faer returns them).
+/// part first), by dkit's own QR iteration without Schur vectors
+/// ([`linalg::schur::real_schur_eigenvalues`]), which has an iteration limit and reports
+/// non-convergence. (faer 0.24's `eigenvalues()` was used until 2026-12-25: on the 7-joint
+/// closed loop of `dsl-examples/robot/joints.mu`, order 140, its multishift QR looped
+/// forever in the swaps of its aggressive early deflation.)
 pub(crate) fn eigenvalues(a: MatRef<'_, f64>, what: &'static str) -> Result<Vec<c64>> {
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
-    a.eigenvalues().map_err(|_| LinalgError::NoConvergence { what, iterations: 0 }.into())
+    linalg::schur::real_schur_eigenvalues(a).map_err(|e| match e {
+        LinalgError::NoConvergence { iterations, .. } => {
+            LinalgError::NoConvergence { what, iterations }.into()
+        }
+        other => other.into(),
+    })
 }
 
 /// Frobenius norm.
